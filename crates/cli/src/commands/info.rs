@@ -1,0 +1,52 @@
+//! `tactile info MESH [--json]`
+
+use crate::input::{UnitsArg, load_mesh};
+use crate::ui::Ui;
+use anyhow::Result;
+use mesh::check::{CheckOptions, check_mesh};
+use std::path::PathBuf;
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The mesh file (OBJ, STL, PLY or OFF; the format is read from the content).
+    pub mesh: PathBuf,
+    /// Print the report as JSON.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub units: UnitsArg,
+}
+
+pub fn run(args: Args, ui: &Ui) -> Result<()> {
+    let input = load_mesh(&args.mesh, args.units.units, ui)?;
+    let report = check_mesh(&input.mesh, &CheckOptions::default());
+    if args.json {
+        let out = serde_json::json!({
+            "file": args.mesh.display().to_string(),
+            "format": input.format.name(),
+            "units": input.units.symbol(),
+            "units_guessed": input.units_guessed,
+            "stored_vertices": input.stored_vertices,
+            "report": report,
+        });
+        println!("{}", serde_json::to_string_pretty(&out)?);
+    } else {
+        println!("file                 {}", args.mesh.display());
+        println!("format               {}", input.format.name());
+        println!(
+            "units                {}{}",
+            input.units.name(),
+            if input.units_guessed {
+                " (guessed; --units to override)"
+            } else {
+                ""
+            }
+        );
+        println!(
+            "stored vertices      {} (before welding identical positions)",
+            input.stored_vertices
+        );
+        println!("{report}");
+    }
+    Ok(())
+}

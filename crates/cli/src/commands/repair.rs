@@ -1,0 +1,62 @@
+//! `tactile repair IN OUT`
+
+use crate::fsutil::write_atomic;
+use crate::input::{UnitsArg, load_mesh, output_format};
+use crate::ui::Ui;
+use anyhow::Result;
+use mesh::check::{CheckOptions, check_mesh};
+use mesh::repair::{RepairOptions, repair_mesh};
+use std::path::PathBuf;
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The mesh to repair.
+    pub input: PathBuf,
+    /// Where to write the repaired mesh (millimetres); its extension picks the format:
+    /// .stl (binary), .ply, .obj or .off.
+    pub output: PathBuf,
+    /// Merge vertices closer than this, in millimetres.
+    #[arg(long, default_value_t = 1e-3, value_name = "MM")]
+    pub weld_tolerance: f32,
+    #[command(flatten)]
+    pub units: UnitsArg,
+}
+
+pub fn run(args: Args, ui: &Ui) -> Result<()> {
+    let format = output_format(&args.output)?;
+    let input = load_mesh(&args.input, args.units.units, ui)?;
+    let options = RepairOptions {
+        weld_tolerance_mm: args.weld_tolerance,
+        ..RepairOptions::default()
+    };
+    let (repaired, report) = repair_mesh(&input.mesh, &options);
+    let after = check_mesh(&repaired, &CheckOptions::default());
+    write_atomic(&args.output, |w| {
+        meshio::write(w, format, &repaired, &Default::default())
+    })?;
+    ui.note(format!(
+        "welded {} vertices; dropped {} collapsed, {} zero-area and {} duplicate faces; flipped {} zero-area faces away; reoriented {} faces; turned {} components outward",
+        report.welded_vertices,
+        report.dropped_collapsed_faces,
+        report.dropped_zero_area_faces,
+        report.dropped_duplicate_faces,
+        report.flipped_zero_area_faces,
+        report.reoriented_faces,
+        report.inverted_components
+    ));
+    ui.note(format!(
+        "result: {} vertices, {} faces, {} boundary edges, {} non-manifold edges, watertight: {}, volume {:.1} mm³",
+        after.vertices,
+        after.faces,
+        after.boundary_edges,
+        after.non_manifold_edges,
+        if after.watertight { "yes" } else { "no" },
+        after.volume_mm3
+    ));
+    ui.note(format!(
+        "wrote {} ({}, millimetres)",
+        args.output.display(),
+        format.name()
+    ));
+    Ok(())
+}

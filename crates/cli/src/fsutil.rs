@@ -1,0 +1,114 @@
+//! Output files that are never left half-written: everything is written to a temporary name in
+//! the destination folder and renamed into place only when complete.
+
+use anyhow::{Context, Result};
+use std::fs::{self, File};
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+fn temp_name(path: &Path) -> PathBuf {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    path.with_file_name(format!(".{name}.tactile-tmp-{}", std::process::id()))
+}
+
+/// Writes `path` atomically: `write` fills a temporary file beside it, which is renamed over
+/// `path` only if `write` succeeds. On failure nothing is left behind.
+pub fn write_atomic(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<()> {
+    let tmp = temp_name(path);
+    let result = (|| -> std::io::Result<()> {
+        let file = File::create(&tmp)?;
+        let mut w = BufWriter::new(file);
+        write(&mut w)?;
+        let file = w.into_inner().map_err(|e| e.into_error())?;
+        file.sync_all()?;
+        fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = fs::remove_file(&tmp);
+    }
+    result.with_context(|| format!("cannot write {}", path.display()))
+}
+
+/// An output folder filled through a hidden staging folder: files appear in the destination only
+/// when [`OutputDir::commit`] runs, so a failure midway leaves the destination as it was.
+#[allow(dead_code)] // used by the fabrication commands
+pub struct OutputDir {
+    dest: PathBuf,
+    staging: PathBuf,
+    files: Vec<PathBuf>,
+    committed: bool,
+}
+
+#[allow(dead_code)]
+impl OutputDir {
+    pub fn create(dest: &Path) -> Result<OutputDir> {
+        fs::create_dir_all(dest)
+            .with_context(|| format!("cannot create output folder {}", dest.display()))?;
+        let staging = dest.join(format!(".tactile-tmp-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&staging);
+        fs::create_dir_all(&staging)
+            .with_context(|| format!("cannot write in {}", dest.display()))?;
+        Ok(OutputDir {
+            dest: dest.to_path_buf(),
+            staging,
+            files: Vec::new(),
+            committed: false,
+        })
+    }
+
+    /// The path a file will have once committed.
+    pub fn final_path(&self, name: &str) -> PathBuf {
+        self.dest.join(name)
+    }
+
+    /// Writes one file into the staging folder (`name` may contain `/` for subfolders).
+    pub fn write(
+        &mut self,
+        name: &str,
+        write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+    ) -> Result<()> {
+        let path = self.staging.join(name);
+        if let Some(parent) = path.parent() {
+            fs::create_dir_all(parent)?;
+        }
+        let file = File::create(&path)
+            .with_context(|| format!("cannot write {}", self.final_path(name).display()))?;
+        let mut w = BufWriter::new(file);
+        write(&mut w)
+            .with_context(|| format!("cannot write {}", self.final_path(name).display()))?;
+        w.flush()?;
+        self.files.push(PathBuf::from(name));
+        Ok(())
+    }
+
+    /// Moves every staged file into the destination.
+    pub fn commit(mut self) -> Result<Vec<PathBuf>> {
+        let mut out = Vec::new();
+        for name in &self.files {
+            let to = self.dest.join(name);
+            if let Some(parent) = to.parent() {
+                fs::create_dir_all(parent)?;
+            }
+            fs::rename(self.staging.join(name), &to)
+                .with_context(|| format!("cannot move {} into place", to.display()))?;
+            out.push(to);
+        }
+        self.committed = true;
+        let _ = fs::remove_dir_all(&self.staging);
+        Ok(out)
+    }
+}
+
+impl Drop for OutputDir {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = fs::remove_dir_all(&self.staging);
+        }
+    }
+}

@@ -1,0 +1,118 @@
+//! Loading meshes at the edge: file checks, format detection, exact welding and units.
+
+use crate::errors::bad_input;
+use crate::ui::Ui;
+use anyhow::Result;
+use mesh::{Attributes, Mesh, Units, bounding_box};
+use std::path::{Path, PathBuf};
+
+/// `--units`: a unit, or `auto` to guess from the size.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum UnitsChoice {
+    Auto,
+    Fixed(Units),
+}
+
+impl std::str::FromStr for UnitsChoice {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        if s.eq_ignore_ascii_case("auto") {
+            Ok(UnitsChoice::Auto)
+        } else {
+            s.parse().map(UnitsChoice::Fixed)
+        }
+    }
+}
+
+/// The `--units` flag, shared by every command that reads a mesh.
+#[derive(clap::Args, Debug, Clone)]
+pub struct UnitsArg {
+    /// Units of the input mesh: mm, cm, m, in, or auto (guess from the size: under 5 units
+    /// across means metres, else millimetres). Everything inside works in millimetres.
+    #[arg(long, default_value = "auto", value_name = "UNIT")]
+    pub units: UnitsChoice,
+}
+
+/// A mesh loaded from a file: welded (exact duplicates), in millimetres.
+#[allow(dead_code)] // fields used by later commands
+pub struct Input {
+    pub path: PathBuf,
+    pub mesh: Mesh,
+    pub attributes: Attributes,
+    pub format: meshio::Format,
+    /// Vertices as stored in the file, before welding.
+    pub stored_vertices: usize,
+    /// For each welded vertex, the stored vertex it came from.
+    pub stored_index: Vec<u32>,
+    pub units: Units,
+    pub units_guessed: bool,
+}
+
+/// Checks that `path` is a readable file; the error names it and says what is wrong.
+pub fn check_readable(path: &Path) -> Result<()> {
+    match std::fs::metadata(path) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            Err(bad_input(format!("{}: no such file", path.display())))
+        }
+        Err(e) => Err(bad_input(format!("{}: cannot read: {e}", path.display()))),
+        Ok(m) if m.is_dir() => Err(bad_input(format!(
+            "{}: is a folder, not a mesh file",
+            path.display()
+        ))),
+        Ok(_) => Ok(()),
+    }
+}
+
+/// Reads, welds and converts a mesh to millimetres, telling the user which unit was assumed.
+pub fn load_mesh(path: &Path, units: UnitsChoice, ui: &Ui) -> Result<Input> {
+    check_readable(path)?;
+    let bytes = std::fs::read(path)
+        .map_err(|e| bad_input(format!("{}: cannot read: {e}", path.display())))?;
+    let ext = path.extension().and_then(|e| e.to_str());
+    let loaded = meshio::read_bytes(&bytes, ext)
+        .map_err(|e| bad_input(format!("{}: {e}", path.display())))?;
+    let stored_vertices = loaded.mesh.positions.len();
+    let map = mesh::weld::weld_exact_map(&loaded.mesh.positions);
+    let mut m = map.apply(&loaded.mesh);
+    let attributes = loaded.attributes.remap(&map.new_to_old);
+    let bounds = bounding_box(&m.positions);
+    let (unit, guessed) = match units {
+        UnitsChoice::Fixed(u) => (u, false),
+        UnitsChoice::Auto => (Units::guess(&bounds), true),
+    };
+    let s = bounds.size();
+    if guessed {
+        ui.note(format!(
+            "{}: assuming {} (size {:.4} x {:.4} x {:.4}; pass --units to override); working in millimetres",
+            path.display(),
+            unit.name(),
+            s.x,
+            s.y,
+            s.z
+        ));
+    }
+    if unit != Units::Mm {
+        m.scale(unit.to_mm());
+    }
+    Ok(Input {
+        path: path.to_path_buf(),
+        mesh: m,
+        attributes,
+        format: loaded.format,
+        stored_vertices,
+        stored_index: map.new_to_old,
+        units: unit,
+        units_guessed: guessed,
+    })
+}
+
+/// The mesh format an output path's extension names.
+pub fn output_format(path: &Path) -> Result<meshio::Format> {
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+    meshio::Format::from_extension(ext).ok_or_else(|| {
+        bad_input(format!(
+            "{}: cannot tell the output format from the extension `.{ext}`: use .stl, .ply, .obj or .off",
+            path.display()
+        ))
+    })
+}

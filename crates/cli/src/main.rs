@@ -1,0 +1,44 @@
+//! `tactile`: the command-line front end. Parses arguments (clap), loads inputs at the edge
+//! (units, file names in messages), calls the library stages, writes outputs atomically, and maps
+//! errors to exit codes: 0 success, 2 bad input or usage, 1 any other failure.
+
+mod commands;
+mod errors;
+mod fsutil;
+mod input;
+mod ui;
+
+use clap::{Parser, Subcommand};
+
+/// Tactile mesh saliency for makers: where a hand grasps, presses or touches a 3D mesh, and what
+/// to make each region of.
+#[derive(Parser, Debug)]
+#[command(name = "tactile", version, about, long_about = None, propagate_version = true)]
+struct Cli {
+    /// Print nothing but errors (no progress bars, no notes).
+    #[arg(long, short, global = true)]
+    quiet: bool,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Check a mesh: counts, defects, components, watertightness, volume.
+    Info(commands::info::Args),
+    /// Weld, drop degenerate and duplicate faces, orient consistently and outward; write OUT.
+    Repair(commands::repair::Args),
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let ui = ui::Ui::new(cli.quiet);
+    let result = match cli.command {
+        Command::Info(a) => commands::info::run(a, &ui),
+        Command::Repair(a) => commands::repair::run(a, &ui),
+    };
+    if let Err(err) = result {
+        eprintln!("error: {err:#}");
+        std::process::exit(errors::exit_code(&err));
+    }
+}

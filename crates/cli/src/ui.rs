@@ -1,0 +1,65 @@
+//! What the user sees besides results: notes on stderr and progress bars, both silent with
+//! `--quiet`; bars are drawn only when stderr is a terminal.
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::io::IsTerminal;
+
+pub struct Ui {
+    quiet: bool,
+    terminal: bool,
+}
+
+impl Ui {
+    pub fn new(quiet: bool) -> Ui {
+        Ui {
+            quiet,
+            terminal: std::io::stderr().is_terminal(),
+        }
+    }
+
+    /// A one-line note on stderr (assumptions made, files written).
+    pub fn note(&self, message: impl AsRef<str>) {
+        if !self.quiet {
+            eprintln!("{}", message.as_ref());
+        }
+    }
+
+    /// A progress sink for library stages.
+    #[allow(dead_code)] // used by the long-running commands
+    pub fn progress(&self) -> Bar {
+        let bar = if self.quiet || !self.terminal {
+            ProgressBar::hidden()
+        } else {
+            let b = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr());
+            b.set_style(
+                ProgressStyle::with_template("{prefix:>12} [{bar:30}] {pos}/{len} {msg} ({eta})")
+                    .unwrap()
+                    .progress_chars("=> "),
+            );
+            b
+        };
+        Bar { bar }
+    }
+}
+
+pub struct Bar {
+    bar: ProgressBar,
+}
+
+impl progress::Progress for Bar {
+    fn start(&self, stage: &str, total: u64) {
+        self.bar.reset();
+        self.bar.set_prefix(stage.to_string());
+        self.bar.set_length(total);
+        self.bar.set_position(0);
+    }
+    fn advance(&self, n: u64) {
+        self.bar.inc(n);
+    }
+    fn message(&self, message: &str) {
+        self.bar.set_message(message.to_string());
+    }
+    fn finish(&self) {
+        self.bar.finish_and_clear();
+    }
+}
