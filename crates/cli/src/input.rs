@@ -33,7 +33,7 @@ pub struct UnitsArg {
     pub units: UnitsChoice,
 }
 
-/// A mesh loaded from a file: welded (exact duplicates), in millimetres.
+/// A mesh loaded from a file, in the canonical numbering ([`meshio::Canonical`]), in millimetres.
 #[allow(dead_code)] // fields used by later commands
 pub struct Input {
     pub path: PathBuf,
@@ -42,10 +42,14 @@ pub struct Input {
     pub format: meshio::Format,
     /// Vertices as stored in the file, before welding.
     pub stored_vertices: usize,
-    /// For each welded vertex, the stored vertex it came from.
+    /// For each vertex, the stored vertex it came from.
     pub stored_index: Vec<u32>,
+    pub merged_duplicates: usize,
+    pub dropped_unreferenced: usize,
     pub units: Units,
     pub units_guessed: bool,
+    /// The file's bytes' SHA-256 (rankings refer to meshes by it).
+    pub sha256: String,
 }
 
 /// Checks that `path` is a readable file; the error names it and says what is wrong.
@@ -69,12 +73,9 @@ pub fn load_mesh(path: &Path, units: UnitsChoice, ui: &Ui) -> Result<Input> {
     let bytes = std::fs::read(path)
         .map_err(|e| bad_input(format!("{}: cannot read: {e}", path.display())))?;
     let ext = path.extension().and_then(|e| e.to_str());
-    let loaded = meshio::read_bytes(&bytes, ext)
+    let c = meshio::read_canonical(&bytes, ext)
         .map_err(|e| bad_input(format!("{}: {e}", path.display())))?;
-    let stored_vertices = loaded.mesh.positions.len();
-    let map = mesh::weld::weld_exact_map(&loaded.mesh.positions);
-    let mut m = map.apply(&loaded.mesh);
-    let attributes = loaded.attributes.remap(&map.new_to_old);
+    let mut m = c.mesh;
     let bounds = bounding_box(&m.positions);
     let (unit, guessed) = match units {
         UnitsChoice::Fixed(u) => (u, false),
@@ -97,13 +98,20 @@ pub fn load_mesh(path: &Path, units: UnitsChoice, ui: &Ui) -> Result<Input> {
     Ok(Input {
         path: path.to_path_buf(),
         mesh: m,
-        attributes,
-        format: loaded.format,
-        stored_vertices,
-        stored_index: map.new_to_old,
+        attributes: c.attributes,
+        format: c.format,
+        stored_vertices: c.stored_vertices,
+        stored_index: c.stored_index,
+        merged_duplicates: c.merged_duplicates,
+        dropped_unreferenced: c.dropped_unreferenced,
         units: unit,
         units_guessed: guessed,
+        sha256: rankings_sha(&bytes),
     })
+}
+
+fn rankings_sha(bytes: &[u8]) -> String {
+    rankings::sha256_hex(bytes)
 }
 
 /// The mesh format an output path's extension names.

@@ -60,6 +60,49 @@ pub struct Loaded {
     pub format: Format,
 }
 
+/// A mesh in the canonical numbering every tactile tool shares (rankings, saliency CSV rows,
+/// labels): the file's vertices in file order, with exact duplicate positions merged into their
+/// first occurrence and vertices that no face uses left out.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Canonical {
+    pub mesh: Mesh,
+    pub attributes: Attributes,
+    pub format: Format,
+    /// Vertices as stored in the file.
+    pub stored_vertices: usize,
+    /// For each canonical vertex, the stored vertex it was taken from.
+    pub stored_index: Vec<u32>,
+    /// Stored vertices merged into an earlier one with the same position.
+    pub merged_duplicates: usize,
+    /// Distinct vertices no face used (dropped).
+    pub dropped_unreferenced: usize,
+}
+
+/// Brings a loaded mesh into the canonical numbering (see [`Canonical`]).
+pub fn canonical(loaded: Loaded) -> Canonical {
+    let stored_vertices = loaded.mesh.positions.len();
+    let map = mesh::weld::weld_exact_map(&loaded.mesh.positions);
+    let mut m = map.apply(&loaded.mesh);
+    let welded = m.positions.len();
+    let keep = m.remove_unreferenced();
+    let stored_index: Vec<u32> = keep.iter().map(|&k| map.new_to_old[k as usize]).collect();
+    let attributes = loaded.attributes.remap(&stored_index);
+    Canonical {
+        mesh: m,
+        attributes,
+        format: loaded.format,
+        stored_vertices,
+        merged_duplicates: stored_vertices - welded,
+        dropped_unreferenced: welded - stored_index.len(),
+        stored_index,
+    }
+}
+
+/// Reads bytes straight into the canonical numbering.
+pub fn read_canonical(bytes: &[u8], extension: Option<&str>) -> Result<Canonical, ReadError> {
+    read_bytes(bytes, extension).map(canonical)
+}
+
 /// Tells the format of a file from its first bytes and its length. `extension` breaks ties (a
 /// binary STL may begin with the word `solid`).
 pub fn detect(bytes: &[u8], extension: Option<&str>) -> Result<Format, ReadError> {

@@ -27,6 +27,12 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
             "units": input.units.symbol(),
             "units_guessed": input.units_guessed,
             "stored_vertices": input.stored_vertices,
+            "merged_duplicate_vertices": input.merged_duplicates,
+            "dropped_unreferenced_vertices": input.dropped_unreferenced,
+            "sha256": input.sha256,
+            "merged_duplicate_vertices": input.merged_duplicates,
+            "dropped_unreferenced_vertices": input.dropped_unreferenced,
+            "sha256": input.sha256,
             "report": report,
         });
         println!("{}", serde_json::to_string_pretty(&out)?);
@@ -43,8 +49,8 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
             }
         );
         println!(
-            "stored vertices      {} (before welding identical positions)",
-            input.stored_vertices
+            "stored vertices      {} ({} merged: identical positions; {} dropped: used by no face)",
+            input.stored_vertices, input.merged_duplicates, input.dropped_unreferenced
         );
         println!("{report}");
     }
