@@ -6,6 +6,7 @@ mod commands;
 mod errors;
 mod fsutil;
 mod input;
+mod saliency_file;
 mod ui;
 
 use clap::{Parser, Subcommand};
