@@ -36,6 +36,22 @@ fn stl_bytes(target_faces: usize) -> Vec<u8> {
     out
 }
 
+/// The whole load path of the CLI: read the file from disk, parse, weld exact duplicates, drop
+/// unused vertices (meshio::read_canonical).
+#[divan::bench(sample_count = 10)]
+fn load_1m_triangle_stl_file_and_weld(b: divan::Bencher) {
+    let bytes = stl_bytes(1_000_000);
+    let dir = std::env::temp_dir().join(format!("tactile-bench-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("million.stl");
+    std::fs::write(&path, &bytes).unwrap();
+    b.bench(|| {
+        let bytes = std::fs::read(divan::black_box(&path)).unwrap();
+        meshio::read_canonical(&bytes, Some("stl")).unwrap()
+    });
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[divan::bench(sample_count = 10)]
 fn read_and_weld_1m_triangle_stl(b: divan::Bencher) {
     let bytes = stl_bytes(1_000_000);

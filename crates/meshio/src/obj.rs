@@ -190,7 +190,7 @@ pub fn read_obj(bytes: &[u8]) -> Result<Mesh, ReadError> {
             .positions
             .chunks_exact(3)
             .map(|c| {
-                let p = Vec3::new(c[0] as f32, c[1] as f32, c[2] as f32);
+                let p = Vec3::new(c[0], c[1], c[2]);
                 first_index.get(&key(p)).copied().ok_or_else(|| {
                     ReadError::invalid(
                         F,

@@ -88,9 +88,14 @@ fn read_binary(bytes: &[u8]) -> Result<Mesh, ReadError> {
         }
     }
     if let Some(i) = positions.iter().position(|p| !p.is_finite()) {
+        let c = positions[i]
+            .to_array()
+            .iter()
+            .position(|x| !x.is_finite())
+            .unwrap_or(0);
         return Err(ReadError::binary(
             F,
-            84 + 50 * (i / 3) + 12 + 12 * (i % 3),
+            84 + 50 * (i / 3) + 12 + 12 * (i % 3) + 4 * c,
             format!(
                 "triangle {} has a coordinate that is not a finite number: {:?}",
                 i / 3 + 1,

@@ -1,0 +1,106 @@
+//! `tactile info` and `tactile repair` end to end.
+
+use std::process::Command;
+
+fn tactile() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_tactile"))
+}
+
+fn corpus(name: &str) -> std::path::PathBuf {
+    std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../tests/corpus")
+        .join(name)
+}
+
+#[test]
+fn info_json_reports_the_corpus_facts() {
+    let out = tactile()
+        .args(["info", "--json", "--units", "mm"])
+        .arg(corpus("open_box.obj"))
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["report"]["boundary_edges"], 4);
+    assert_eq!(v["report"]["watertight"], false);
+    assert_eq!(v["units"], "mm");
+    assert_eq!(v["sha256"].as_str().unwrap().len(), 64);
+}
+
+#[test]
+fn auto_units_say_what_they_assumed() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("small.off");
+    // A 0.1-unit tetrahedron: read as metres, reported on stderr, 100 mm inside.
+    std::fs::write(
+        &p,
+        "OFF\n4 4 0\n0 0 0\n0.1 0 0\n0 0.1 0\n0 0 0.1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n",
+    )
+    .unwrap();
+    let out = tactile().args(["info", "--json"]).arg(&p).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("assuming metres"), "{err}");
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["units_guessed"], true);
+    let size = v["report"]["bounds"]["max"][0].as_f64().unwrap();
+    assert!((size - 100.0).abs() < 1e-3, "{size}");
+    // --quiet silences the note.
+    let out = tactile()
+        .args(["info", "--quiet"])
+        .arg(&p)
+        .output()
+        .unwrap();
+    assert!(out.stderr.is_empty());
+}
+
+#[test]
+fn repair_fixes_a_flipped_face_and_writes_every_format() {
+    let dir = tempfile::tempdir().unwrap();
+    for ext in ["stl", "ply", "obj", "off"] {
+        let out_path = dir.path().join(format!("fixed.{ext}"));
+        let out = tactile()
+            .args(["repair", "--units", "mm"])
+            .arg(corpus("flipped_face_cube.obj"))
+            .arg(&out_path)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let info = tactile()
+            .args(["info", "--json", "--units", "mm"])
+            .arg(&out_path)
+            .output()
+            .unwrap();
+        let v: serde_json::Value = serde_json::from_slice(&info.stdout).unwrap();
+        assert_eq!(v["report"]["watertight"], true, "{ext}");
+        assert!((v["report"]["volume_mm3"].as_f64().unwrap() - 8000.0).abs() < 1e-3);
+        // Nothing but the output is left in the folder (no temporary files).
+        let names: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert!(
+            names
+                .iter()
+                .all(|n| !n.to_string_lossy().contains("tactile-tmp")),
+            "{names:?}"
+        );
+    }
+}
+
+#[test]
+fn a_failed_repair_leaves_no_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_path = dir.path().join("missing_folder/out.stl");
+    let out = tactile()
+        .args(["repair", "--units", "mm"])
+        .arg(corpus("cube.obj"))
+        .arg(&out_path)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(!out_path.exists());
+}
