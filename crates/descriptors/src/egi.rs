@@ -15,36 +15,49 @@ use crate::neighbourhood::{Ball, Context};
 
 /// The area-weighted histogram of normal angles around `v`.
 pub fn histogram(ctx: &Context, v: u32, ball: &Ball, bins: usize) -> Vec<f32> {
+    histograms(ctx, v, ball, &[ball.radius], bins)
+        .pop()
+        .unwrap()
+}
+
+/// Histograms for several radii (each at most `ball.radius`) in one pass over the ball's faces.
+pub fn histograms(ctx: &Context, v: u32, ball: &Ball, radii: &[f32], bins: usize) -> Vec<Vec<f32>> {
     let n = ctx.vertex_normals[v as usize];
-    let r2 = ball.radius * ball.radius;
-    let centroid = |f: u32| {
-        ctx.faces[f as usize]
-            .iter()
-            .map(|&c| ctx.positions[c as usize])
-            .sum::<glam::Vec3>()
-            / 3.0
-    };
-    let mut faces: Vec<u32> = ball
-        .vertices
-        .iter()
-        .flat_map(|&u| ctx.vertex_faces.row(u as usize).iter().copied())
-        .filter(|&f| centroid(f).distance_squared(ball.center) <= r2)
-        .chain(ctx.vertex_faces.row(v as usize).iter().copied())
-        .collect();
-    faces.sort_unstable();
-    faces.dedup();
-    let mut h = vec![0f64; bins];
-    let mut total = 0.0;
-    for f in faces {
+    let mut h = vec![vec![0f64; bins]; radii.len()];
+    let mut add = |f: u32, own: bool| {
+        let d2 = ctx.face_centroids[f as usize].distance_squared(ball.center);
         let a = ctx.face_areas[f as usize];
         let cos = ctx.face_normals[f as usize].dot(n).clamp(-1.0, 1.0);
-        let angle = cos.acos() as f64;
-        let b = ((angle / std::f64::consts::PI * bins as f64) as usize).min(bins - 1);
-        h[b] += a;
-        total += a;
-    }
-    h.iter()
-        .map(|x| if total > 0.0 { (x / total) as f32 } else { 0.0 })
+        let b = ((cos.acos() as f64 / std::f64::consts::PI * bins as f64) as usize).min(bins - 1);
+        for (k, &r) in radii.iter().enumerate() {
+            if own || d2 <= r * r {
+                h[k][b] += a;
+            }
+        }
+    };
+    crate::neighbourhood::FACE_STAMPS.with(|cell| {
+        let mut pool = cell.borrow_mut();
+        let seen = pool.get(ctx.faces.len());
+        for &f in ctx.vertex_faces.row(v as usize) {
+            seen.mark(f);
+            add(f, true);
+        }
+        for &u in &ball.vertices {
+            for &f in ctx.vertex_faces.row(u as usize) {
+                if !seen.is_marked(f) {
+                    seen.mark(f);
+                    add(f, false);
+                }
+            }
+        }
+    });
+    h.into_iter()
+        .map(|row| {
+            let total: f64 = row.iter().sum();
+            row.iter()
+                .map(|x| if total > 0.0 { (x / total) as f32 } else { 0.0 })
+                .collect()
+        })
         .collect()
 }
 

@@ -97,13 +97,14 @@ pub fn vertex_features(mesh: &Mesh, vertices: &[u32], options: &FeatureOptions) 
         .map(|&v| {
             let mut row = Vec::with_capacity(dims);
             row.extend(d2.histogram(mesh.positions[v as usize], ctx.diagonal, options.d2_bins));
-            let balls: Vec<neighbourhood::Ball> = options
-                .radii
+            let radii: Vec<f32> = options.radii.iter().map(|&r| r * ctx.diagonal).collect();
+            let balls = ctx.balls(v, &radii);
+            let largest = balls
                 .iter()
-                .map(|&r| ctx.ball(v, r * ctx.diagonal))
-                .collect();
-            for ball in &balls {
-                row.extend(egi::histogram(&ctx, v, ball, options.egi_bins));
+                .max_by(|a, b| a.radius.total_cmp(&b.radius))
+                .unwrap();
+            for h in egi::histograms(&ctx, v, largest, &radii, options.egi_bins) {
+                row.extend(h);
             }
             row.extend(lf.descriptor(mesh, v, options.lightfield_rings, ctx.diagonal));
             for ball in &balls {

@@ -115,14 +115,13 @@ pub fn ring_stats(z: &ZBuffer, s: Vec3, radius: f32, rings: usize) -> Vec<(f32, 
     let mut count = vec![0u32; rings];
     let mut covered = vec![0u32; rings];
     let mut depth = vec![0f32; rings];
+    // Samples every other pixel on a grid centred on the projection itself (offsets ±1, ±3, ...),
+    // so the rings are symmetric around the vertex wherever it falls inside its pixel.
     let r = radius.ceil() as i32;
     let c = Vec2::new(s.x, s.y);
-    for dy in -r..=r {
-        for dx in -r..=r {
-            let p = Vec2::new(
-                (s.x.floor() + dx as f32) + 0.5,
-                (s.y.floor() + dy as f32) + 0.5,
-            );
+    for oy in (-r + 1..r).step_by(2) {
+        for ox in (-r + 1..r).step_by(2) {
+            let p = c + Vec2::new(ox as f32, oy as f32);
             let dist = p.distance(c);
             if dist >= radius {
                 continue;
