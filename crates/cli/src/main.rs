@@ -29,6 +29,9 @@ enum Command {
     Info(commands::info::Args),
     /// Weld, drop degenerate and duplicate faces, orient consistently and outward; write OUT.
     Repair(commands::repair::Args),
+    /// Papercraft nets (paper 7.1): simplify, cluster saliency onto paper stocks, unfold, and
+    /// write one SVG per page per stock plus report.json into DIR.
+    Papercraft(commands::papercraft::Args),
 }
 
 fn main() {
@@ -37,6 +40,7 @@ fn main() {
     let result = match cli.command {
         Command::Info(a) => commands::info::run(a, &ui),
         Command::Repair(a) => commands::repair::run(a, &ui),
+        Command::Papercraft(a) => commands::papercraft::run(a, &ui),
     };
     if let Err(err) = result {
         eprintln!("error: {err:#}");

@@ -1,0 +1,223 @@
+//! SVG pages for a papercraft [`Drawing`]: one document per page, sized in millimetres, written
+//! with the `svg` crate. The writer only serializes; every position comes from the drawing.
+//!
+//! Styles (builder conventions, as Pepakura and Blender's add-on): cut lines solid black; mountain
+//! folds dash-dot; valley folds dashed; folds flatter than [`SvgOptions::hide_folds_below_deg`]
+//! (default 0.5 degrees) are not drawn at all; tabs are filled with a light tint of the stock's
+//! colour; numbers and island ids in a sans-serif face; a legend names the stock and the page.
+//! Lines are grouped by role in `<g>` elements with ids (`tabs`, `folds`, `cuts`, `labels`,
+//! `legend`), so a cutting plotter's software can pick the cut layer alone.
+
+use std::io::Write;
+use svg::Document;
+use svg::node::element::{Group, Path, Rectangle, Style, Text as SvgText};
+use unfold::drawing::{Drawing, Page, Polyline, Role};
+
+/// Settings for [`write_page`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct SvgOptions {
+    /// Folds with an angle below this (degrees) are hidden. Default 0.5.
+    pub hide_folds_below_deg: f64,
+    /// Line widths, mm. Defaults 0.25 (cut) and 0.2 (folds).
+    pub cut_width_mm: f64,
+    pub fold_width_mm: f64,
+}
+
+impl Default for SvgOptions {
+    fn default() -> Self {
+        SvgOptions {
+            hide_folds_below_deg: 0.5,
+            cut_width_mm: 0.25,
+            fold_width_mm: 0.2,
+        }
+    }
+}
+
+fn num(x: f64) -> String {
+    let s = format!("{x:.3}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" { "0".into() } else { s.into() }
+}
+
+fn path_data(lines: &[&Polyline]) -> String {
+    let mut d = String::new();
+    for l in lines {
+        for (i, p) in l.points.iter().enumerate() {
+            if !d.is_empty() {
+                d.push(' ');
+            }
+            d.push(if i == 0 { 'M' } else { 'L' });
+            d.push_str(&num(p[0]));
+            d.push(',');
+            d.push_str(&num(p[1]));
+        }
+        if l.closed {
+            d.push_str(" Z");
+        }
+    }
+    d
+}
+
+/// A light tint of `#rrggbb` (mixed 60% with white).
+fn tint(color: &str) -> String {
+    let c = |i: usize| u8::from_str_radix(&color[i..i + 2], 16).unwrap_or(0xe8) as f64;
+    let m = |v: f64| (0.4 * v + 0.6 * 255.0).round() as u8;
+    format!("#{:02x}{:02x}{:02x}", m(c(1)), m(c(3)), m(c(5)))
+}
+
+/// The SVG document of one page.
+pub fn page_document(page: &Page, title: &str, options: &SvgOptions) -> Document {
+    let css = format!(
+        ".cut{{fill:none;stroke:#000;stroke-width:{cw};stroke-linejoin:round}}\
+         .mountain{{fill:none;stroke:#b03a2e;stroke-width:{fw};stroke-dasharray:3,0.8,0.6,0.8}}\
+         .valley{{fill:none;stroke:#2e5cb0;stroke-width:{fw};stroke-dasharray:1.6,1}}\
+         .tab{{fill:{tab};stroke:none}}\
+         .legend-line{{fill:none;stroke:#000;stroke-width:0.3}}\
+         text{{font-family:'DejaVu Sans',Arial,Helvetica,sans-serif;text-anchor:middle;fill:#222}}\
+         .island-id{{font-weight:bold;fill:#777}}\
+         .legend{{text-anchor:start}}",
+        cw = num(options.cut_width_mm),
+        fw = num(options.fold_width_mm),
+        tab = if page.stock_color.len() == 7 {
+            tint(&page.stock_color)
+        } else {
+            "#eeeeee".into()
+        },
+    );
+    let (w, h) = (page.width_mm, page.height_mm);
+    let mut doc = Document::new()
+        .set("width", format!("{}mm", num(w)))
+        .set("height", format!("{}mm", num(h)))
+        .set("viewBox", format!("0 0 {} {}", num(w), num(h)))
+        .add(svg::node::element::Title::new(format!(
+            "{}{} page {} of {}",
+            if title.is_empty() {
+                String::new()
+            } else {
+                format!("{title}: ")
+            },
+            page.stock_name,
+            page.number,
+            page.of
+        )))
+        .add(Style::new(css));
+    let by =
+        |role: Role| -> Vec<&Polyline> { page.lines.iter().filter(|l| l.role == role).collect() };
+    let tabs = by(Role::Tab);
+    if !tabs.is_empty() {
+        doc = doc.add(
+            Group::new()
+                .set("id", "tabs")
+                .add(Path::new().set("class", "tab").set("d", path_data(&tabs))),
+        );
+    }
+    let visible = |l: &&Polyline| {
+        l.fold_deg
+            .is_none_or(|d| d.abs() >= options.hide_folds_below_deg)
+    };
+    let mut folds = Group::new().set("id", "folds");
+    for (role, class) in [(Role::Mountain, "mountain"), (Role::Valley, "valley")] {
+        let lines: Vec<&Polyline> = by(role).into_iter().filter(visible).collect();
+        if !lines.is_empty() {
+            folds = folds.add(Path::new().set("class", class).set("d", path_data(&lines)));
+        }
+    }
+    doc = doc.add(folds);
+    let cuts = by(Role::Cut);
+    doc = doc.add(
+        Group::new()
+            .set("id", "cuts")
+            .add(Path::new().set("class", "cut").set("d", path_data(&cuts))),
+    );
+    let mut labels = Group::new().set("id", "labels");
+    let mut legend = Group::new().set("id", "legend");
+    for t in &page.texts {
+        let mut e = SvgText::new(t.text.clone())
+            .set("x", num(t.at[0]))
+            .set("y", num(t.at[1]))
+            .set("font-size", num(t.size_mm));
+        if t.angle_deg.abs() > 1e-9 {
+            e = e.set(
+                "transform",
+                format!(
+                    "rotate({} {} {})",
+                    num(t.angle_deg),
+                    num(t.at[0]),
+                    num(t.at[1])
+                ),
+            );
+        }
+        match t.role {
+            Role::IslandId => labels = labels.add(e.set("class", "island-id")),
+            Role::Legend => legend = legend.add(e.set("class", "legend")),
+            _ => labels = labels.add(e),
+        }
+    }
+    for l in by(Role::Legend) {
+        legend = legend.add(
+            Path::new()
+                .set("class", "legend-line")
+                .set("d", path_data(&[l])),
+        );
+    }
+    // The stock swatch beside the legend text.
+    if page.stock_color.len() == 7 {
+        let y = page
+            .texts
+            .iter()
+            .find(|t| t.role == Role::Legend)
+            .map_or(h - 10.0, |t| t.at[1]);
+        legend = legend.add(
+            Rectangle::new()
+                .set("x", num(w / 2.0 + 20.0))
+                .set("y", num(y - 3.0))
+                .set("width", 8)
+                .set("height", 4)
+                .set("fill", page.stock_color.clone())
+                .set("stroke", "#000")
+                .set("stroke-width", 0.2),
+        );
+    }
+    doc.add(labels).add(legend)
+}
+
+/// Writes one page as SVG.
+pub fn write_page(
+    w: impl Write,
+    page: &Page,
+    title: &str,
+    options: &SvgOptions,
+) -> std::io::Result<()> {
+    let mut w = w;
+    svg::write(&mut w, &page_document(page, title, options))?;
+    w.write_all(b"\n")
+}
+
+/// The file name of each page: `NN-<stock>-<k>.svg`, pages numbered in drawing order, the stock
+/// name made file-safe and `k` the page number within the stock.
+pub fn page_file_names(drawing: &Drawing) -> Vec<String> {
+    drawing
+        .pages
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let slug: String = p
+                .stock_name
+                .chars()
+                .map(|c| {
+                    if c.is_ascii_alphanumeric() {
+                        c.to_ascii_lowercase()
+                    } else {
+                        '-'
+                    }
+                })
+                .collect();
+            let slug = slug
+                .split('-')
+                .filter(|s| !s.is_empty())
+                .collect::<Vec<_>>()
+                .join("-");
+            format!("{:02}-{}-{}.svg", i + 1, slug, p.number)
+        })
+        .collect()
+}

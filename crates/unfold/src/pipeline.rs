@@ -1,0 +1,775 @@
+//! The papercraft pipeline (paper section 7.1): per-vertex saliency into clusters, clusters into
+//! paper stocks, and the mesh into islands, tabs, labels and pages.
+//!
+//! [`papercraft`] takes a mesh that is already coarse (see the `simplify` crate: papercraft wants
+//! hundreds of faces) and optional per-vertex saliency on it, and returns the [`Drawing`], the
+//! placed pieces (faces and tabs on their pages, for checks and other writers) and a report.
+//! Without saliency, or with one cluster, everything is cut from one stock.
+
+use crate::drawing::{Drawing, Page, Polyline, Role, Text};
+use crate::flatten::place_face;
+use crate::geom::Rigid;
+use crate::gluing::{NONE, glue};
+use crate::islands::{IslandOptions, grow_islands};
+use crate::labels::{along_side, edge_number_text, incircle, island_id, size_in_circle};
+use crate::layout::{PageSpec, best_orientation, layout};
+use crate::outline::cut_loops;
+use crate::split::{balanced_fold, cut_fold, fold_path};
+use crate::stocks::{StockError, StockSet, assign_stocks};
+use crate::tabs::{Tab, TabMode, TabOptions, place_tabs};
+use crate::weights::WeightOptions;
+use glam::{DVec2, DVec3};
+use mesh::Mesh;
+use progress::Progress;
+use std::collections::HashMap;
+
+/// How model millimetres become paper millimetres.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub enum Scale {
+    /// Paper mm per model mm (1 = real size).
+    Factor(f64),
+    /// The model's longest bounding-box side becomes this many mm on paper.
+    LongestSideMm(f64),
+}
+
+/// Settings for [`papercraft`].
+#[derive(Clone, Debug)]
+pub struct PapercraftOptions {
+    /// Saliency clusters, one stock each (at most the number of stocks). Default 4.
+    pub clusters: usize,
+    /// Clean-up of small cluster regions before unfolding (default: regions under 2% of the
+    /// surface join a neighbour: tiny patches of another stock are fiddly to build).
+    pub cluster_islands: cluster::IslandOptions,
+    pub scale: Scale,
+    pub page: PageSpec,
+    pub tabs: TabOptions,
+    pub weights: WeightOptions,
+    /// Overlap tolerance, paper mm. Default 1e-7.
+    pub eps_mm: f64,
+    /// Largest and smallest edge-number size, mm. Defaults 3 and 1.2.
+    pub number_mm: f64,
+    pub min_number_mm: f64,
+    /// Largest island-id size, mm. Default 8.
+    pub island_id_mm: f64,
+    /// Shown in every legend (for example the model's file name).
+    pub title: String,
+}
+
+impl Default for PapercraftOptions {
+    fn default() -> Self {
+        PapercraftOptions {
+            clusters: 4,
+            cluster_islands: cluster::IslandOptions {
+                min_area: cluster::MinArea::Fraction(0.02),
+                max_rounds: 64,
+            },
+            scale: Scale::Factor(1.0),
+            page: PageSpec::a4(),
+            tabs: TabOptions::default(),
+            weights: WeightOptions::default(),
+            eps_mm: 1e-7,
+            number_mm: 3.0,
+            min_number_mm: 1.2,
+            island_id_mm: 8.0,
+            title: String::new(),
+        }
+    }
+}
+
+/// Why a net could not be made; each message says how to fix the input.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PapercraftError {
+    #[error("{values} saliency values for {vertices} vertices: give one value per vertex")]
+    SaliencyLength { values: usize, vertices: usize },
+    #[error("saliency value {index} is not a finite number")]
+    SaliencyNotFinite { index: usize },
+    #[error("the scale must be a positive number, not {0}")]
+    BadScale(f64),
+    #[error(
+        "the page is too small: at scale {scale} the largest face needs {need_w:.1} x {need_h:.1} mm with its tabs, but the printable area is {avail_w:.1} x {avail_h:.1} mm; use --scale {fit} or less (or a larger page, smaller margins or tabs)"
+    )]
+    PageTooSmall {
+        scale: f64,
+        need_w: f64,
+        need_h: f64,
+        avail_w: f64,
+        avail_h: f64,
+        fit: f64,
+    },
+    #[error("the page leaves no printable area: margins and legend are larger than the page")]
+    NoPrintableArea,
+    #[error("{0}")]
+    Cluster(#[from] cluster::ClusterError),
+    #[error("{0}")]
+    Stocks(#[from] StockError),
+}
+
+/// What a placed piece is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PieceKind {
+    /// A face of the mesh.
+    Face(u32),
+    /// A glue tab on a face side (half-edge `3 * face + corner`).
+    Tab(u32),
+}
+
+/// A face or tab on its page, in drawing coordinates (mm, y down).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Piece {
+    pub page: usize,
+    pub island: usize,
+    pub kind: PieceKind,
+    pub polygon: Vec<[f64; 2]>,
+}
+
+/// Per-stock figures.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct StockReport {
+    pub name: String,
+    pub grammage_gsm: f64,
+    /// The saliency clusters cut from it (0 = least salient).
+    pub clusters: Vec<u32>,
+    pub faces: usize,
+    pub islands: usize,
+    pub pages: usize,
+    /// Paper covered by faces and by tabs, mm².
+    pub face_area_mm2: f64,
+    pub tab_area_mm2: f64,
+}
+
+/// What [`papercraft`] made.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct PapercraftReport {
+    pub faces: usize,
+    pub vertices: usize,
+    pub islands: usize,
+    pub pages: usize,
+    pub tabs: usize,
+    pub tab_mode: TabMode,
+    pub cut_edges: usize,
+    pub folds: usize,
+    /// Folds flatter than 0.5 degrees (writers hide them).
+    pub flat_folds: usize,
+    /// Edges with one face (free edges: cut, no tab, no number).
+    pub free_edges: usize,
+    pub non_manifold_edges_split: usize,
+    pub clusters: usize,
+    /// Upper saliency bound of each cluster.
+    pub cluster_ranges: Vec<[f64; 2]>,
+    pub scale: f64,
+    pub page_width_mm: f64,
+    pub page_height_mm: f64,
+    pub margin_mm: f64,
+    /// Islands cut because a tab had no room, or because they were larger than a page.
+    pub splits_for_tabs: usize,
+    pub splits_for_pages: usize,
+    /// The smallest tab height and edge-number size used, mm.
+    pub smallest_tab_mm: Option<f64>,
+    pub smallest_number_mm: Option<f64>,
+    /// Pairs of pieces found overlapping by the unfolder's own final check (always 0 unless a
+    /// bug).
+    pub overlaps: usize,
+    pub stocks: Vec<StockReport>,
+}
+
+/// The result of [`papercraft`].
+#[derive(Clone, Debug)]
+pub struct Papercraft {
+    pub drawing: Drawing,
+    pub pieces: Vec<Piece>,
+    pub report: PapercraftReport,
+    /// The cluster and stock of every face.
+    pub face_cluster: Vec<u32>,
+    pub face_stock: Vec<usize>,
+    /// For every cut edge (lower half-edge), its number.
+    pub edge_numbers: Vec<(u32, usize)>,
+}
+
+fn face_clusters(
+    mesh: &Mesh,
+    saliency: Option<&[f32]>,
+    options: &PapercraftOptions,
+) -> Result<(Vec<u32>, usize, Vec<[f64; 2]>), PapercraftError> {
+    let Some(s) = saliency.filter(|_| options.clusters > 1) else {
+        let range = saliency
+            .map(|s| {
+                s.iter().fold([f64::INFINITY, f64::NEG_INFINITY], |r, &x| {
+                    [r[0].min(x as f64), r[1].max(x as f64)]
+                })
+            })
+            .unwrap_or([0.0, 0.0]);
+        return Ok((vec![0; mesh.faces.len()], 1, vec![range]));
+    };
+    let values: Vec<f64> = s.iter().map(|&x| x as f64).collect();
+    let areas = mesh::normals::vertex_areas(mesh);
+    let c = cluster::ckmeans(&values, Some(&areas), options.clusters)?;
+    let mut labels = c.labels.clone();
+    cluster::merge_small_islands(mesh, &mut labels, &options.cluster_islands);
+    Ok((
+        cluster::face_labels(&mesh.faces, &labels),
+        c.k(),
+        c.ranges.clone(),
+    ))
+}
+
+fn to_page(p: DVec2, page: &PageSpec) -> [f64; 2] {
+    [p.x, page.height_mm - p.y]
+}
+
+fn page_angle(dir: DVec2) -> f64 {
+    (-dir.y).atan2(dir.x).to_degrees()
+}
+
+fn polygon_area(p: &[DVec2]) -> f64 {
+    let mut a = 0.0;
+    for i in 0..p.len() {
+        a += p[i].perp_dot(p[(i + 1) % p.len()]);
+    }
+    0.5 * a.abs()
+}
+
+/// Makes the net; see the module docs.
+pub fn papercraft(
+    mesh: &Mesh,
+    saliency: Option<&[f32]>,
+    stocks: &StockSet,
+    options: &PapercraftOptions,
+    progress: &dyn Progress,
+) -> Result<Papercraft, PapercraftError> {
+    if let Some(s) = saliency {
+        if s.len() != mesh.positions.len() {
+            return Err(PapercraftError::SaliencyLength {
+                values: s.len(),
+                vertices: mesh.positions.len(),
+            });
+        }
+        if let Some(index) = s.iter().position(|x| !x.is_finite()) {
+            return Err(PapercraftError::SaliencyNotFinite { index });
+        }
+    }
+    let bounds = mesh::bounding_box(&mesh.positions);
+    let scale = match options.scale {
+        Scale::Factor(f) => f,
+        Scale::LongestSideMm(l) => l / bounds.size().max_element().max(f32::MIN_POSITIVE) as f64,
+    };
+    if !(scale > 0.0 && scale.is_finite()) {
+        return Err(PapercraftError::BadScale(scale));
+    }
+    let page = options.page;
+    let (pw, ph) = page.printable();
+    if pw <= 0.0 || ph <= 0.0 {
+        return Err(PapercraftError::NoPrintableArea);
+    }
+    progress.start("papercraft", 6);
+    let pos: Vec<DVec3> = mesh
+        .positions
+        .iter()
+        .map(|p| p.as_dvec3() * scale)
+        .collect();
+    let faces = &mesh.faces;
+
+    // Clusters and stocks.
+    let (face_cluster, k, cluster_ranges) = face_clusters(mesh, saliency, options)?;
+    let cluster_stock = assign_stocks(k, stocks.stocks.len())?;
+    let face_stock: Vec<usize> = face_cluster
+        .iter()
+        .map(|&c| cluster_stock[c as usize])
+        .collect();
+    progress.advance(1);
+
+    // The page must hold every single face with its tabs.
+    let tab_h = if options.tabs.mode == TabMode::None {
+        0.0
+    } else {
+        options.tabs.height_mm
+    };
+    let (avail_w, avail_h) = (pw - 2.0 * tab_h, ph - 2.0 * tab_h);
+    let mut worst: Option<(f64, f64, f64)> = None; // (fit factor, w, h)
+    for f in 0..faces.len() {
+        let t = place_face(
+            pos[faces[f][0] as usize],
+            pos[faces[f][1] as usize],
+            pos[faces[f][2] as usize],
+        );
+        let boxes = crate::geom::hull_boxes(&t);
+        let mut best: Option<(f64, f64, f64)> = None;
+        for o in boxes {
+            for (w, h) in [(o.width, o.height), (o.height, o.width)] {
+                let fit = (avail_w / w.max(1e-12)).min(avail_h / h.max(1e-12));
+                if best.is_none_or(|b| fit > b.0) {
+                    best = Some((fit, w, h));
+                }
+            }
+        }
+        if let Some(b) = best
+            && worst.is_none_or(|w| b.0 < w.0)
+        {
+            worst = Some(b);
+        }
+    }
+    if let Some((fit, w, h)) = worst
+        && (fit < 1.0 || avail_w <= 0.0 || avail_h <= 0.0)
+    {
+        let s = scale * fit.max(0.0) * 0.999;
+        let digits = 10f64.powf(s.abs().log10().floor() - 2.0);
+        return Err(PapercraftError::PageTooSmall {
+            scale,
+            need_w: w + 2.0 * tab_h,
+            need_h: h + 2.0 * tab_h,
+            avail_w: pw,
+            avail_h: ph,
+            fit: if s > 0.0 {
+                (s / digits).floor() * digits
+            } else {
+                0.0
+            },
+        });
+    }
+
+    // Islands.
+    let gluing = glue(mesh, &pos);
+    let mut net = grow_islands(
+        faces,
+        &pos,
+        &gluing,
+        &face_cluster,
+        &IslandOptions {
+            weights: options.weights,
+            eps_mm: options.eps_mm,
+            max_size_mm: Some((avail_w, avail_h)),
+            ..IslandOptions::default()
+        },
+    );
+    progress.advance(1);
+
+    // Tabs, cutting islands until every tab fits and every island fits a page.
+    let areas: Vec<f64> = (0..faces.len())
+        .map(|f| {
+            0.5 * (pos[faces[f][1] as usize] - pos[faces[f][0] as usize])
+                .cross(pos[faces[f][2] as usize] - pos[faces[f][0] as usize])
+                .length()
+        })
+        .collect();
+    let (mut splits_for_tabs, mut splits_for_pages) = (0, 0);
+    let tabs: Vec<Tab> = loop {
+        let tabs = match place_tabs(&net, &gluing, &options.tabs, options.eps_mm) {
+            Ok(t) => t,
+            Err(conflicts) => {
+                let mut done = vec![false; net.islands.len()];
+                for c in conflicts {
+                    let isl = net.face_island[c.face as usize] as usize;
+                    if done[isl] || net.face_island[c.blocker as usize] as usize != isl {
+                        continue;
+                    }
+                    let path = fold_path(&net, &gluing, c.face, c.blocker);
+                    let cut = if path.is_empty() {
+                        balanced_fold(&net, &gluing, isl, &areas)
+                    } else {
+                        Some(path[path.len() / 2])
+                    };
+                    if let Some(h) = cut {
+                        done[isl] = true;
+                        done.push(true);
+                        cut_fold(&mut net, &gluing, h);
+                        splits_for_tabs += 1;
+                    }
+                }
+                continue;
+            }
+        };
+        // Islands too large for a page with their tabs.
+        let mut tab_points: Vec<Vec<DVec2>> = vec![Vec::new(); net.islands.len()];
+        for t in &tabs {
+            tab_points[net.face_island[(t.side / 3) as usize] as usize]
+                .extend_from_slice(&t.polygon[2..]);
+        }
+        let mut oversize = Vec::new();
+        for (i, isl) in net.islands.iter().enumerate() {
+            let mut pts: Vec<DVec2> = isl.corners.iter().flatten().copied().collect();
+            pts.extend_from_slice(&tab_points[i]);
+            if isl.faces.len() > 1
+                && !crate::geom::hull_fits(&crate::geom::convex_hull(&pts), pw, ph)
+            {
+                oversize.push(i);
+            }
+        }
+        if oversize.is_empty() {
+            break tabs;
+        }
+        for i in oversize {
+            if let Some(h) = balanced_fold(&net, &gluing, i, &areas) {
+                cut_fold(&mut net, &gluing, h);
+                splits_for_pages += 1;
+            }
+        }
+    };
+    progress.advance(1);
+
+    // Layout.
+    let island_stock: Vec<usize> = net
+        .islands
+        .iter()
+        .map(|i| cluster_stock[i.cluster as usize])
+        .collect();
+    let mut outlines: Vec<Vec<DVec2>> = net
+        .islands
+        .iter()
+        .map(|i| i.corners.iter().flatten().copied().collect())
+        .collect();
+    for t in &tabs {
+        outlines[net.face_island[(t.side / 3) as usize] as usize]
+            .extend_from_slice(&t.polygon[2..]);
+    }
+    let (pages, placements) = layout(&outlines, &island_stock, stocks.stocks.len(), &page)
+        .map_err(|e| PapercraftError::PageTooSmall {
+            scale,
+            need_w: e.width,
+            need_h: e.height,
+            avail_w: pw,
+            avail_h: ph,
+            fit: scale * (pw / e.width.max(1e-9)).min(ph / e.height.max(1e-9)) * 0.99,
+        })?;
+    let _ = best_orientation;
+    progress.advance(1);
+
+    // Ids in page order, then edge numbers in island order.
+    let mut island_order: Vec<usize> = Vec::new();
+    for p in &pages {
+        island_order.extend_from_slice(&p.islands);
+    }
+    let mut island_name = vec![String::new(); net.islands.len()];
+    for (k, &i) in island_order.iter().enumerate() {
+        island_name[i] = island_id(k);
+    }
+    let mut number: HashMap<u32, usize> = HashMap::new();
+    let mut edge_numbers = Vec::new();
+    for &i in &island_order {
+        for &f in &net.islands[i].faces {
+            for c in 0..3 {
+                let h = 3 * f + c;
+                let p = gluing.partner[h as usize];
+                if p == NONE || net.fold[h as usize] || net.closed[h as usize] {
+                    continue;
+                }
+                let key = h.min(p);
+                if !number.contains_key(&key) {
+                    let n = number.len() + 1;
+                    number.insert(key, n);
+                    edge_numbers.push((key, n));
+                }
+            }
+        }
+    }
+    let tab_of: HashMap<u32, [DVec2; 4]> = tabs.iter().map(|t| (t.side, t.polygon)).collect();
+
+    // Drawing and pieces.
+    let stock_pages: Vec<usize> = (0..stocks.stocks.len())
+        .map(|s| pages.iter().filter(|p| p.stock == s).count())
+        .collect();
+    let mut drawing = Drawing {
+        title: options.title.clone(),
+        pages: Vec::with_capacity(pages.len()),
+    };
+    let mut seen_in_stock = vec![0usize; stocks.stocks.len()];
+    for pl in &pages {
+        seen_in_stock[pl.stock] += 1;
+        let st = &stocks.stocks[pl.stock];
+        drawing.pages.push(Page {
+            width_mm: page.width_mm,
+            height_mm: page.height_mm,
+            stock: pl.stock,
+            stock_name: st.name.clone(),
+            stock_color: st.color.clone(),
+            number: seen_in_stock[pl.stock],
+            of: stock_pages[pl.stock],
+            lines: Vec::new(),
+            texts: Vec::new(),
+        });
+    }
+    let mut pieces = Vec::new();
+    let mut smallest_number: Option<f64> = None;
+    let (mut folds, mut flat_folds) = (0, 0);
+    let fold_role = |deg: f64| {
+        if deg >= 0.0 {
+            Role::Mountain
+        } else {
+            Role::Valley
+        }
+    };
+    for &i in &island_order {
+        let isl = &net.islands[i];
+        let m: Rigid = placements[i].motion;
+        let pg = placements[i].page;
+        let page_out = &mut drawing.pages[pg];
+        let tp = |p: DVec2| to_page(m.apply(p), &page);
+        // Cut loops.
+        for lp in cut_loops(&net, &gluing, i, &tab_of) {
+            page_out.lines.push(Polyline {
+                role: Role::Cut,
+                points: lp.iter().map(|&p| tp(p)).collect(),
+                closed: true,
+                fold_deg: None,
+            });
+        }
+        for (k, &f) in isl.faces.iter().enumerate() {
+            let t = isl.corners[k];
+            pieces.push(Piece {
+                page: pg,
+                island: i,
+                kind: PieceKind::Face(f),
+                polygon: t.iter().map(|&p| tp(p)).collect(),
+            });
+            for c in 0..3u32 {
+                let h = 3 * f + c;
+                let p = gluing.partner[h as usize];
+                let (a, b) = (t[c as usize], t[((c + 1) % 3) as usize]);
+                let deg = gluing.fold_angle[h as usize].to_degrees();
+                if net.fold[h as usize] || net.closed[h as usize] {
+                    if h < p {
+                        folds += 1;
+                        if deg.abs() < 0.5 {
+                            flat_folds += 1;
+                        }
+                        page_out.lines.push(Polyline {
+                            role: fold_role(deg),
+                            points: vec![tp(a), tp(b)],
+                            closed: false,
+                            fold_deg: Some(deg),
+                        });
+                    }
+                    continue;
+                }
+                if p == NONE {
+                    continue;
+                }
+                let text = edge_number_text(number[&h.min(p)]);
+                let chars = text.len();
+                let len = (b - a).length();
+                let placed = if let Some(tab) = tab_of.get(&h) {
+                    page_out.lines.push(Polyline {
+                        role: Role::Tab,
+                        points: tab.iter().map(|&q| tp(q)).collect(),
+                        closed: true,
+                        fold_deg: None,
+                    });
+                    page_out.lines.push(Polyline {
+                        role: fold_role(deg),
+                        points: vec![tp(a), tp(b)],
+                        closed: false,
+                        fold_deg: Some(deg),
+                    });
+                    pieces.push(Piece {
+                        page: pg,
+                        island: i,
+                        kind: PieceKind::Tab(h),
+                        polygon: tab.iter().map(|&q| tp(q)).collect(),
+                    });
+                    let u = (a - b) / len.max(1e-12);
+                    let tab_max = options.number_mm.min(
+                        0.8 * (tab[3] - tab[0]).dot(u.perp()).abs() / crate::labels::CAP_HEIGHT,
+                    );
+                    along_side(
+                        tab,
+                        b,
+                        u,
+                        len,
+                        chars,
+                        tab_max.max(options.min_number_mm),
+                        options.min_number_mm,
+                    )
+                } else {
+                    let u = (b - a) / len.max(1e-12);
+                    along_side(
+                        &t,
+                        a,
+                        u,
+                        len,
+                        chars,
+                        options.number_mm,
+                        options.min_number_mm,
+                    )
+                };
+                smallest_number =
+                    Some(smallest_number.map_or(placed.size, |s: f64| s.min(placed.size)));
+                page_out.texts.push(Text {
+                    role: Role::Number,
+                    text,
+                    at: tp(placed.at),
+                    angle_deg: page_angle(m.rotate(placed.dir)),
+                    size_mm: placed.size,
+                    side: Some(h),
+                });
+            }
+        }
+        // Island id in the face with the largest incircle.
+        let (centre, r) = isl
+            .corners
+            .iter()
+            .map(incircle)
+            .fold(
+                (DVec2::ZERO, -1.0),
+                |best, c| if c.1 > best.1 { c } else { best },
+            );
+        let name = &island_name[i];
+        let size = size_in_circle(r, name.len())
+            .min(options.island_id_mm)
+            .max(options.min_number_mm);
+        let c = tp(centre);
+        page_out.texts.push(Text {
+            role: Role::IslandId,
+            text: name.clone(),
+            at: [c[0], c[1] + 0.5 * crate::labels::CAP_HEIGHT * size],
+            angle_deg: 0.0,
+            size_mm: size,
+            side: None,
+        });
+    }
+    progress.advance(1);
+
+    // Legends.
+    let scale_text = if (scale - 1.0).abs() < 1e-9 {
+        "real size (1:1)".to_string()
+    } else {
+        format!("scale {:.4} (paper mm per model mm)", scale)
+    };
+    for p in &mut drawing.pages {
+        let y = page.height_mm - page.margin_mm - 0.3 * page.legend_mm;
+        let mut legend = format!(
+            "{} · page {} of {} · {}",
+            p.stock_name, p.number, p.of, scale_text
+        );
+        if !options.title.is_empty() {
+            legend = format!("{} · {}", options.title, legend);
+        }
+        p.texts.push(Text {
+            role: Role::Legend,
+            text: legend,
+            at: [page.margin_mm, y],
+            angle_deg: 0.0,
+            size_mm: 3.0,
+            side: None,
+        });
+        p.texts.push(Text {
+            role: Role::Legend,
+            text: "cut: solid · mountain fold: dash-dot · valley fold: dashed · glue the shaded tabs under the edge with the same number".into(),
+            at: [page.margin_mm, y + 3.5],
+            angle_deg: 0.0,
+            size_mm: 2.0,
+            side: None,
+        });
+        let x1 = page.width_mm - page.margin_mm;
+        let x0 = x1 - 50.0;
+        let yb = y - 1.0;
+        p.lines.push(Polyline {
+            role: Role::Legend,
+            points: vec![[x0, yb - 1.5], [x0, yb], [x1, yb], [x1, yb - 1.5]],
+            closed: false,
+            fold_deg: None,
+        });
+        p.texts.push(Text {
+            role: Role::Legend,
+            text: "50 mm".into(),
+            at: [0.5 * (x0 + x1), yb + 3.5],
+            angle_deg: 0.0,
+            size_mm: 2.5,
+            side: None,
+        });
+    }
+    progress.advance(1);
+    progress.finish();
+
+    // Report.
+    let mut stock_reports: Vec<StockReport> = stocks
+        .stocks
+        .iter()
+        .enumerate()
+        .map(|(s, st)| StockReport {
+            name: st.name.clone(),
+            grammage_gsm: st.grammage_gsm,
+            clusters: (0..k as u32)
+                .filter(|&c| cluster_stock[c as usize] == s)
+                .collect(),
+            faces: face_stock.iter().filter(|&&x| x == s).count(),
+            islands: island_stock.iter().filter(|&&x| x == s).count(),
+            pages: stock_pages[s],
+            face_area_mm2: 0.0,
+            tab_area_mm2: 0.0,
+        })
+        .collect();
+    for (f, &s) in face_stock.iter().enumerate() {
+        stock_reports[s].face_area_mm2 += areas[f];
+    }
+    for t in &tabs {
+        stock_reports[face_stock[(t.side / 3) as usize]].tab_area_mm2 += polygon_area(&t.polygon);
+    }
+    let overlaps = count_overlaps(&pieces, options.eps_mm);
+    let report = PapercraftReport {
+        faces: faces.len(),
+        vertices: mesh.positions.len(),
+        islands: net.islands.len(),
+        pages: pages.len(),
+        tabs: tabs.len(),
+        tab_mode: options.tabs.mode,
+        cut_edges: edge_numbers.len(),
+        folds,
+        flat_folds,
+        free_edges: gluing.free_sides,
+        non_manifold_edges_split: gluing.non_manifold_edges,
+        clusters: k,
+        cluster_ranges,
+        scale,
+        page_width_mm: page.width_mm,
+        page_height_mm: page.height_mm,
+        margin_mm: page.margin_mm,
+        splits_for_tabs,
+        splits_for_pages,
+        smallest_tab_mm: tabs.iter().map(|t| t.height).reduce(f64::min),
+        smallest_number_mm: smallest_number,
+        overlaps,
+        stocks: stock_reports,
+    };
+    Ok(Papercraft {
+        drawing,
+        pieces,
+        report,
+        face_cluster,
+        face_stock,
+        edge_numbers,
+    })
+}
+
+/// Pairs of pieces on the same page that overlap (the unfolder's own test, over a grid).
+fn count_overlaps(pieces: &[Piece], eps: f64) -> usize {
+    let polys: Vec<Vec<DVec2>> = pieces
+        .iter()
+        .map(|p| p.polygon.iter().map(|q| DVec2::new(q[0], q[1])).collect())
+        .collect();
+    let mut by_page: HashMap<usize, Vec<usize>> = HashMap::new();
+    for (i, p) in pieces.iter().enumerate() {
+        by_page.entry(p.page).or_default().push(i);
+    }
+    let mut count = 0;
+    let mut cand = Vec::new();
+    let mut pages: Vec<_> = by_page.into_iter().collect();
+    pages.sort();
+    for (_, list) in pages {
+        let mut grid = crate::overlap::Grid::new(5.0);
+        for (k, &i) in list.iter().enumerate() {
+            let (lo, hi) = crate::overlap::bounds(&polys[i]);
+            grid.insert(lo, hi, k as u32);
+        }
+        for (k, &i) in list.iter().enumerate() {
+            let (lo, hi) = crate::overlap::bounds(&polys[i]);
+            grid.query(lo, hi, &mut cand);
+            for &c in &cand {
+                if (c as usize) > k
+                    && crate::overlap::convex_overlap(&polys[i], &polys[list[c as usize]], eps)
+                {
+                    count += 1;
+                }
+            }
+        }
+    }
+    count
+}
