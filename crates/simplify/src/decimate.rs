@@ -31,8 +31,8 @@ fn run(
     let positions: Vec<[f32; 3]> = mesh.positions.iter().map(|p| p.to_array()).collect();
     let locks = vec![false; positions.len()];
     let (count, error, options) = match target {
-        Target::Faces(n) => (3 * n, 1.0f32, meshopt::SimplifyOptions::None),
-        Target::ErrorMm(e) => (12, e as f32, meshopt::SimplifyOptions::ErrorAbsolute),
+        Target::Faces(n) => (3 * n, 1.0f32, meshopt::SimplifyOptions::RegularizeLight),
+        Target::ErrorMm(e) => (12, e as f32, meshopt::SimplifyOptions::ErrorAbsolute | meshopt::SimplifyOptions::RegularizeLight),
     };
     let mut reached = 0.0f32;
     let out = meshopt::simplify_with_attributes_and_locks_decoder(

@@ -136,6 +136,32 @@ pub fn hull_boxes(hull: &[DVec2]) -> Vec<Oriented> {
     out
 }
 
+/// The smallest bounding box of `points` that fits a `w` x `h` box (turned by a quarter or not),
+/// among the boxes aligned with the hull's edges and with `extra_angles` (radians); None when none
+/// fits. The returned box is the one to place; turn it by 90 degrees when `width > w`.
+pub fn fitting_box(points: &[DVec2], extra_angles: &[f64], w: f64, h: f64) -> Option<Oriented> {
+    let hull = convex_hull(points);
+    let mut boxes = hull_boxes(&hull);
+    for &a in extra_angles {
+        let r = Rigid::new(a, DVec2::ZERO);
+        let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+        for &p in &hull {
+            let q = r.rotate(p);
+            lo = lo.min(q);
+            hi = hi.max(q);
+        }
+        boxes.push(Oriented {
+            angle: a,
+            width: hi.x - lo.x,
+            height: hi.y - lo.y,
+        });
+    }
+    boxes
+        .into_iter()
+        .filter(|o| (o.width <= w && o.height <= h) || (o.height <= w && o.width <= h))
+        .min_by(|a, b| (a.width * a.height).total_cmp(&(b.width * b.height)))
+}
+
 /// Whether a hull fits a `w` x `h` box in one of the orientations of [`hull_boxes`], turned by
 /// 90 degrees or not.
 pub fn hull_fits(hull: &[DVec2], w: f64, h: f64) -> bool {

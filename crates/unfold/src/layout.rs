@@ -9,7 +9,7 @@
 //! millimetres with y up from the bottom-left corner; the printable area excludes the margin on
 //! every side and the legend band at the bottom.
 
-use crate::geom::{Rigid, convex_hull, hull_boxes};
+use crate::geom::{Rigid, convex_hull, fitting_box, hull_boxes};
 use glam::DVec2;
 
 /// A sheet of paper and how it is used.
@@ -209,9 +209,11 @@ pub fn best_orientation(points: &[DVec2]) -> (f64, f64, f64) {
 }
 
 /// Packs islands (each given by its outline points in its own frame, tabs included) onto pages;
-/// `island_stock` is each island's stock and `stocks` their number. Pages come stock by stock.
+/// `island_stock` is each island's stock and `stocks` their number; `extra_angles` are more
+/// orientations to try per island (radians) besides its hull's edges. Pages come stock by stock.
 pub fn layout(
     outlines: &[Vec<DVec2>],
+    extra_angles: &[Vec<f64>],
     island_stock: &[usize],
     stocks: usize,
     page: &PageSpec,
@@ -226,7 +228,20 @@ pub fn layout(
         outlines.len()
     ];
     let mut pages: Vec<PageLayout> = Vec::new();
-    let oriented: Vec<(f64, f64, f64)> = outlines.iter().map(|o| best_orientation(o)).collect();
+    let mut oriented: Vec<(f64, f64, f64)> = Vec::with_capacity(outlines.len());
+    for (i, o) in outlines.iter().enumerate() {
+        match fitting_box(o, extra_angles.get(i).map_or(&[][..], Vec::as_slice), pw, ph) {
+            Some(b) => oriented.push((b.angle, b.width, b.height)),
+            None => {
+                let (_, width, height) = best_orientation(o);
+                return Err(TooBig {
+                    island: i,
+                    width,
+                    height,
+                });
+            }
+        }
+    }
     for stock in 0..stocks {
         let mut order: Vec<usize> = (0..outlines.len())
             .filter(|&i| island_stock[i] == stock)
@@ -321,7 +336,7 @@ mod tests {
             .map(|i| square(20.0 + (i % 7) as f64 * 9.0))
             .collect();
         let stock = vec![0; outlines.len()];
-        let (pages, places) = layout(&outlines, &stock, 1, &page).unwrap();
+        let (pages, places) = layout(&outlines, &[], &stock, 1, &page).unwrap();
         assert!(pages.len() >= 2);
         let (pw, ph) = page.printable();
         let o = page.origin();
@@ -357,6 +372,6 @@ mod tests {
     #[test]
     fn an_island_larger_than_the_page_is_refused() {
         let page = PageSpec::a4();
-        assert!(layout(&[square(250.0)], &[0], 1, &page).is_err());
+        assert!(layout(&[square(250.0)], &[], &[0], 1, &page).is_err());
     }
 }

@@ -388,9 +388,7 @@ pub fn papercraft(
         for (i, isl) in net.islands.iter().enumerate() {
             let mut pts: Vec<DVec2> = isl.corners.iter().flatten().copied().collect();
             pts.extend_from_slice(&tab_points[i]);
-            if isl.faces.len() > 1
-                && !crate::geom::hull_fits(&crate::geom::convex_hull(&pts), pw, ph)
-            {
+            if isl.faces.len() > 1 && crate::geom::fitting_box(&pts, &[], pw, ph).is_none() {
                 oversize.push(i);
             }
         }
@@ -421,7 +419,20 @@ pub fn papercraft(
         outlines[net.face_island[(t.side / 3) as usize] as usize]
             .extend_from_slice(&t.polygon[2..]);
     }
-    let (pages, placements) = layout(&outlines, &island_stock, stocks.stocks.len(), &page)
+    // A single face may need its own edge directions to fit (the page check above used them).
+    let extra: Vec<Vec<f64>> = net
+        .islands
+        .iter()
+        .map(|i| {
+            if i.faces.len() == 1 {
+                let t = i.corners[0];
+                (0..3).map(|k| -(t[(k + 1) % 3] - t[k]).to_angle()).collect()
+            } else {
+                Vec::new()
+            }
+        })
+        .collect();
+    let (pages, placements) = layout(&outlines, &extra, &island_stock, stocks.stocks.len(), &page)
         .map_err(|e| PapercraftError::PageTooSmall {
             scale,
             need_w: e.width,

@@ -137,7 +137,7 @@ fn free_angles(net: &Net, gluing: &Gluing) -> HashMap<u32, (f64, f64)> {
 fn end_angles(free: f64) -> Vec<f64> {
     let mut v: Vec<f64> = ANGLES.iter().copied().filter(|&a| a < free - 0.5).collect();
     let lean = (free - 1.0).min(60.0);
-    if lean >= 8.0 && !v.contains(&lean) {
+    if lean >= 1.0 && !v.contains(&lean) {
         v.push(lean);
     }
     v.sort_by(|a, b| b.total_cmp(a));
