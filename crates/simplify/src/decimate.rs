@@ -6,7 +6,9 @@
 //! indexes the input's vertices, so every kept vertex keeps its own value exactly: no transfer is
 //! needed. Meshoptimizer can stop short of a face target when only topology-changing collapses
 //! remain; a second pass without the attribute then tries to go further, and the report says what
-//! was reached.
+//! was reached. Face targets use meshoptimizer's light regularisation (more even triangles,
+//! fewer slivers to cut and glue, at a small cost in fidelity); error bounds do not, so the bound
+//! means what it says.
 
 use crate::Target;
 use mesh::Mesh;
@@ -32,7 +34,11 @@ fn run(
     let locks = vec![false; positions.len()];
     let (count, error, options) = match target {
         Target::Faces(n) => (3 * n, 1.0f32, meshopt::SimplifyOptions::RegularizeLight),
-        Target::ErrorMm(e) => (12, e as f32, meshopt::SimplifyOptions::ErrorAbsolute | meshopt::SimplifyOptions::RegularizeLight),
+        Target::ErrorMm(e) => (
+            12,
+            e as f32,
+            meshopt::SimplifyOptions::ErrorAbsolute,
+        ),
     };
     let mut reached = 0.0f32;
     let out = meshopt::simplify_with_attributes_and_locks_decoder(

@@ -184,9 +184,15 @@ pub fn simplify_mesh(
         options.target,
         options.value_weight,
     );
-    let deviation = options
-        .measure
-        .then(|| surface_deviation(&repaired.positions, &out));
+    // Without decimation every input face is still there: the deviation is zero.
+    let decimated = out.faces.len() != closed.faces.len();
+    let deviation = options.measure.then(|| {
+        if decimated {
+            surface_deviation(&repaired.positions, &out)
+        } else {
+            Deviation::default()
+        }
+    });
     Ok(Simplified {
         report: SimplifyReport {
             input_faces: mesh.faces.len(),

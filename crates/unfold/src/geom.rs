@@ -227,6 +227,7 @@ mod tests {
         let h = convex_hull(&pts);
         assert!(hull_fits(&h, 10.001, 1.001));
         assert!(hull_fits(&h, 1.001, 10.001));
-        assert!(!hull_fits(&h, 9.9, 9.9 / 10.0 * 9.0));
+        assert!(!hull_fits(&h, 9.9, 0.99));
+        assert!(!hull_fits(&h, 9.9, 1.001));
     }
 }

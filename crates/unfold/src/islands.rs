@@ -21,7 +21,7 @@
 use crate::flatten::{join_motion, place_face};
 use crate::geom::{Rigid, convex_hull, hull_fits};
 use crate::gluing::{Gluing, NONE};
-use crate::overlap::{Grid, bounds, convex_overlap};
+use crate::overlap::{Grid, bounds, boxes_overlap, convex_overlap};
 use crate::weights::{WeightOptions, edge_weight};
 use glam::{DVec2, DVec3};
 
@@ -35,6 +35,11 @@ pub struct IslandOptions {
     pub max_size_mm: Option<(f64, f64)>,
     /// The narrowest slit a join may leave at a vertex, degrees. Default 25.
     pub min_slit_deg: f64,
+    /// Room a tab needs: two copies of a cut edge in one island may not come closer than this
+    /// fraction of `min(tab_mm, length / 2)` unless they meet at an angle of at least
+    /// `min_slit_deg` or close. 0 (no tabs) turns the slit checks off. Defaults 5 mm and 0.4.
+    pub tab_mm: f64,
+    pub tab_fraction: f64,
     /// Cut edges whose two copies in one island lie within this distance are closed, mm.
     /// Default 0.1.
     pub close_mm: f64,
@@ -46,8 +51,10 @@ impl Default for IslandOptions {
             weights: WeightOptions::default(),
             eps_mm: 1e-7,
             max_size_mm: None,
-            min_slit_deg: 25.0,
+            min_slit_deg: 20.0,
             close_mm: 0.1,
+            tab_mm: 5.0,
+            tab_fraction: 0.4,
         }
     }
 }
@@ -78,6 +85,19 @@ pub struct Net {
     pub face_slot: Vec<u32>,
     /// The partner of each closed half-edge (a copy of the gluing's, for [`Net::reindex`]).
     partner_of_closed: Vec<u32>,
+    pub stats: JoinStats,
+}
+
+/// How the spanning forest was grown: joins made, and joins refused by each rule.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+pub struct JoinStats {
+    pub joined: usize,
+    pub cluster: usize,
+    pub size: usize,
+    pub overlap: usize,
+    pub slit: usize,
+    /// Seams closed by [`close_seams`].
+    pub closed: usize,
 }
 
 impl Net {
@@ -123,6 +143,7 @@ impl Net {
 struct Work {
     faces: Vec<u32>,
     corners: Vec<[DVec2; 3]>,
+    boxes: Vec<(DVec2, DVec2)>,
     grid: Grid,
     hull: Vec<DVec2>,
 }
@@ -205,7 +226,9 @@ pub fn grow_islands(
             return true;
         }
         let gap = std::f64::consts::TAU - angle_sum[v];
-        gap >= min_slit || (gap >= 0.0 && gap * longest[v] <= options.close_mm)
+        options.tab_mm <= 0.0
+            || gap >= min_slit
+            || (gap >= 0.0 && gap * longest[v] <= options.close_mm)
     };
     let cell = (1.5 * mean).max(1e-6);
     let mut work: Vec<Option<Work>> = (0..n)
@@ -218,6 +241,7 @@ pub fn grow_islands(
             Some(Work {
                 faces: vec![f as u32],
                 corners: vec![t],
+                boxes: vec![(lo, hi)],
                 grid,
                 hull: convex_hull(&t),
             })
@@ -227,11 +251,13 @@ pub fn grow_islands(
     let mut slot: Vec<u32> = vec![0; n];
     let mut fold = vec![false; 3 * n];
     let mut candidates = Vec::new();
+    let mut stats = JoinStats::default();
 
     for &(_, h) in &order {
         let p = gluing.partner[h as usize];
         let (f, g) = ((h / 3) as usize, (p / 3) as usize);
         if face_cluster[f] != face_cluster[g] {
+            stats.cluster += 1;
             continue;
         }
         let (ia, ib) = (island_of[f] as usize, island_of[g] as usize);
@@ -244,6 +270,7 @@ pub fn grow_islands(
             fv[((h % 3 + 1) % 3) as usize] as usize,
         );
         if !slit_ok(va, fan_folds[va]) || !slit_ok(vb, fan_folds[vb]) {
+            stats.slit += 1;
             continue;
         }
         // The larger island stays; the smaller one moves.
@@ -269,6 +296,7 @@ pub fn grow_islands(
             pts.extend(ws.hull.iter().map(|&q| r.apply(q)));
             if !hull_fits(&convex_hull(&pts), w, hgt) {
                 ok = false;
+                stats.size += 1;
             }
         }
         if ok {
@@ -277,9 +305,42 @@ pub fn grow_islands(
                 let (lo, hi) = bounds(&t);
                 wb.grid.query(lo, hi, &mut candidates);
                 for &c in &candidates {
-                    if convex_overlap(&t, &wb.corners[c as usize], options.eps_mm) {
+                    let (clo, chi) = wb.boxes[c as usize];
+                    if boxes_overlap(lo, hi, clo, chi, options.eps_mm)
+                        && convex_overlap(&t, &wb.corners[c as usize], options.eps_mm)
+                    {
                         ok = false;
+                        stats.overlap += 1;
                         break 'outer;
+                    }
+                }
+            }
+        }
+        if ok && options.tab_mm > 0.0 {
+            // Every glued pair between the two islands becomes a pair of copies in one island.
+            'pairs: for (k, &face) in ws.faces.iter().enumerate() {
+                for i in 0..3u32 {
+                    let s = 3 * face + i;
+                    let q = gluing.partner[s as usize];
+                    if q == NONE || s == hs || island_of[(q / 3) as usize] as usize != big {
+                        continue;
+                    }
+                    let t = &ws.corners[k];
+                    let (q0, q1) = (r.apply(t[i as usize]), r.apply(t[((i + 1) % 3) as usize]));
+                    let u = &wb.corners[slot[(q / 3) as usize] as usize];
+                    let j = (q % 3) as usize;
+                    let (p0, p1) = (u[j], u[(j + 1) % 3]);
+                    let (d0, d1) = (q0.distance(p1), q1.distance(p0));
+                    if d0 <= options.close_mm && d1 <= options.close_mm {
+                        continue; // will be closed
+                    }
+                    let room =
+                        options.tab_fraction * options.tab_mm.min(0.5 * gluing.length[s as usize]);
+                    let angle = (q1 - q0).angle_to(p0 - p1).abs();
+                    if d0.min(d1) < room && angle < min_slit {
+                        ok = false;
+                        stats.slit += 1;
+                        break 'pairs;
                     }
                 }
             }
@@ -302,9 +363,11 @@ pub fn grow_islands(
             slot[face as usize] = id;
             wb.faces.push(face);
             wb.corners.push(t);
+            wb.boxes.push((lo, hi));
         }
         fold[h as usize] = true;
         fold[p as usize] = true;
+        stats.joined += 1;
         fan_folds[va] += 1;
         fan_folds[vb] += 1;
     }
@@ -325,9 +388,10 @@ pub fn grow_islands(
         face_island: vec![0; n],
         face_slot: vec![0; n],
         partner_of_closed: gluing.partner.clone(),
+        stats,
     };
     net.reindex();
-    close_seams(&mut net, gluing, options.close_mm);
+    net.stats.closed = close_seams(&mut net, gluing, options.close_mm);
     net
 }
 

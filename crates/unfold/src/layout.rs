@@ -230,7 +230,12 @@ pub fn layout(
     let mut pages: Vec<PageLayout> = Vec::new();
     let mut oriented: Vec<(f64, f64, f64)> = Vec::with_capacity(outlines.len());
     for (i, o) in outlines.iter().enumerate() {
-        match fitting_box(o, extra_angles.get(i).map_or(&[][..], Vec::as_slice), pw, ph) {
+        match fitting_box(
+            o,
+            extra_angles.get(i).map_or(&[][..], Vec::as_slice),
+            pw,
+            ph,
+        ) {
             Some(b) => oriented.push((b.angle, b.width, b.height)),
             None => {
                 let (_, width, height) = best_orientation(o);

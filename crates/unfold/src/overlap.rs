@@ -23,11 +23,12 @@ pub fn convex_overlap(a: &[DVec2], b: &[DVec2], eps: f64) -> bool {
 fn separated_by_edges_of(p: &[DVec2], q: &[DVec2], eps: f64) -> bool {
     for i in 0..p.len() {
         let e = p[(i + 1) % p.len()] - p[i];
-        let len = e.length();
-        if len == 0.0 {
+        let len2 = e.length_squared();
+        if len2 == 0.0 {
             continue;
         }
-        let n = e.perp() / len;
+        // Projections on the unnormalised normal; the tolerance scales with |e|.
+        let n = e.perp();
         let (mut plo, mut phi) = (f64::INFINITY, f64::NEG_INFINITY);
         for &v in p {
             let d = n.dot(v);
@@ -40,11 +41,19 @@ fn separated_by_edges_of(p: &[DVec2], q: &[DVec2], eps: f64) -> bool {
             qlo = qlo.min(d);
             qhi = qhi.max(d);
         }
-        if phi.min(qhi) - plo.max(qlo) <= eps {
+        let overlap = phi.min(qhi) - plo.max(qlo);
+        if overlap <= 0.0 || overlap * overlap <= eps * eps * len2 {
             return true;
         }
     }
     false
+}
+
+/// Whether two boxes overlap by more than `eps` on both axes (a quick rejection before
+/// [`convex_overlap`]).
+#[inline]
+pub fn boxes_overlap(alo: DVec2, ahi: DVec2, blo: DVec2, bhi: DVec2, eps: f64) -> bool {
+    ahi.x.min(bhi.x) - alo.x.max(blo.x) > eps && ahi.y.min(bhi.y) - alo.y.max(blo.y) > eps
 }
 
 /// Axis-aligned bounds of a polygon.

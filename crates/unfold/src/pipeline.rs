@@ -164,6 +164,8 @@ pub struct PapercraftReport {
     /// Islands cut because a tab had no room, or because they were larger than a page.
     pub splits_for_tabs: usize,
     pub splits_for_pages: usize,
+    /// Joins of the spanning forest: made, and refused by each rule; seams closed.
+    pub joins: crate::islands::JoinStats,
     /// The smallest tab height and edge-number size used, mm.
     pub smallest_tab_mm: Option<f64>,
     pub smallest_number_mm: Option<f64>,
@@ -338,6 +340,8 @@ pub fn papercraft(
             weights: options.weights,
             eps_mm: options.eps_mm,
             max_size_mm: Some((avail_w, avail_h)),
+            tab_mm: tab_h,
+            tab_fraction: options.tabs.min_fraction,
             ..IslandOptions::default()
         },
     );
@@ -426,7 +430,9 @@ pub fn papercraft(
         .map(|i| {
             if i.faces.len() == 1 {
                 let t = i.corners[0];
-                (0..3).map(|k| -(t[(k + 1) % 3] - t[k]).to_angle()).collect()
+                (0..3)
+                    .map(|k| -(t[(k + 1) % 3] - t[k]).to_angle())
+                    .collect()
             } else {
                 Vec::new()
             }
@@ -735,6 +741,7 @@ pub fn papercraft(
         margin_mm: page.margin_mm,
         splits_for_tabs,
         splits_for_pages,
+        joins: net.stats,
         smallest_tab_mm: tabs.iter().map(|t| t.height).reduce(f64::min),
         smallest_number_mm: smallest_number,
         overlaps,

@@ -20,7 +20,7 @@
 use crate::gluing::Gluing;
 use crate::islands::Net;
 use crate::outline::boundary;
-use crate::overlap::{Grid, bounds, convex_overlap};
+use crate::overlap::{Grid, bounds, boxes_overlap, convex_overlap};
 use glam::DVec2;
 use std::collections::HashMap;
 
@@ -199,7 +199,9 @@ pub fn place_tabs(
                     let mut hit = None;
                     ix.faces.query(lo, hi, &mut candidates);
                     for &c in &candidates {
-                        if convex_overlap(&poly, &net.islands[isl].corners[c as usize], eps) {
+                        let tri = &net.islands[isl].corners[c as usize];
+                        let (tlo, thi) = bounds(tri);
+                        if boxes_overlap(lo, hi, tlo, thi, eps) && convex_overlap(&poly, tri, eps) {
                             hit = Some(net.islands[isl].faces[c as usize]);
                             break;
                         }
@@ -272,19 +274,6 @@ pub fn place_tabs(
                     (Ok(x), Err(_)) | (Err(_), Ok(x)) => Some(x),
                     (Err(_), Err(_)) => {
                         let b = best(h, &index, true).err().unwrap_or(h / 3);
-                        if std::env::var("TACTILE_DEBUG_TABS").is_ok() {
-                            let (a0, b0) = net.side(h);
-                            eprintln!(
-                                "conflict {h}/{p}: room {:?} free {:?} {:?} len {:.2} blocker {b} (partner face {}) same island {}",
-                                room[i],
-                                free.get(&h),
-                                free.get(&p),
-                                (b0 - a0).length(),
-                                p / 3,
-                                net.face_island[(h / 3) as usize]
-                                    == net.face_island[(p / 3) as usize]
-                            );
-                        }
                         conflicts.push(Conflict {
                             face: h / 3,
                             blocker: b,

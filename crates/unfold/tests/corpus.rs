@@ -21,7 +21,9 @@ use unfold::{Papercraft, PapercraftOptions, PieceKind, Role, Scale, default_stoc
 fn meshes_dir() -> Option<PathBuf> {
     let dir = std::env::var_os("TACTILE_SHARED_MESHES")
         .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/meshes"));
+        .unwrap_or_else(|| {
+            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/meshes")
+        });
     dir.is_dir().then_some(dir)
 }
 
@@ -88,13 +90,19 @@ fn overlaps(pc: &Papercraft) -> Checked {
         .map(|p| {
             let v: Vec<DVec2> = p.polygon.iter().map(|q| DVec2::new(q[0], q[1])).collect();
             let lo = v.iter().fold(DVec2::splat(f64::INFINITY), |l, &q| l.min(q));
-            let hi = v.iter().fold(DVec2::splat(f64::NEG_INFINITY), |l, &q| l.max(q));
+            let hi = v
+                .iter()
+                .fold(DVec2::splat(f64::NEG_INFINITY), |l, &q| l.max(q));
             (p.page, ccw(v), lo, hi)
         })
         .collect();
     // Sort by page then x, sweep over x.
     let mut order: Vec<usize> = (0..polys.len()).collect();
-    order.sort_by(|&a, &b| (polys[a].0, polys[a].2.x).partial_cmp(&(polys[b].0, polys[b].2.x)).unwrap());
+    order.sort_by(|&a, &b| {
+        (polys[a].0, polys[a].2.x)
+            .partial_cmp(&(polys[b].0, polys[b].2.x))
+            .unwrap()
+    });
     let mut found = Vec::new();
     for (k, &i) in order.iter().enumerate() {
         for &j in &order[k + 1..] {
@@ -144,11 +152,25 @@ fn check(name: &str, m: &Mesh, faces: usize) -> Option<String> {
         scale: Scale::LongestSideMm(150.0),
         ..PapercraftOptions::default()
     };
-    let pc = papercraft(sm, Some(&sal), &default_stocks(), &options, &progress::Silent).unwrap_or_else(|e| panic!("{name} at {faces}: {e}"));
+    let pc = papercraft(
+        sm,
+        Some(&sal),
+        &default_stocks(),
+        &options,
+        &progress::Silent,
+    )
+    .unwrap_or_else(|e| panic!("{name} at {faces}: {e}"));
 
     // Overlaps, by clipping.
     let c = overlaps(&pc);
-    assert!(c.overlaps.is_empty(), "{name} at {faces}: {} overlapping pairs, first {:?} ({:?} / {:?})", c.overlaps.len(), c.overlaps[0], pc.pieces[c.overlaps[0].0].kind, pc.pieces[c.overlaps[0].1].kind);
+    assert!(
+        c.overlaps.is_empty(),
+        "{name} at {faces}: {} overlapping pairs, first {:?} ({:?} / {:?})",
+        c.overlaps.len(),
+        c.overlaps[0],
+        pc.pieces[c.overlaps[0].0].kind,
+        pc.pieces[c.overlaps[0].1].kind
+    );
     assert_eq!(pc.report.overlaps, 0);
 
     // Congruence.
@@ -162,11 +184,17 @@ fn check(name: &str, m: &Mesh, faces: usize) -> Option<String> {
                 let l3 = (t[(i + 1) % 3].as_dvec3() - t[i].as_dvec3()).length() * scale;
                 let (a, bb) = (p.polygon[i], p.polygon[(i + 1) % 3]);
                 let l2 = ((bb[0] - a[0]).powi(2) + (bb[1] - a[1]).powi(2)).sqrt();
-                assert!((l2 - l3).abs() <= 1e-3 * l3 + 1e-9, "{name}: face {f} side {i}: {l2} on paper, {l3} in 3D");
+                assert!(
+                    (l2 - l3).abs() <= 1e-3 * l3 + 1e-9,
+                    "{name}: face {f} side {i}: {l2} on paper, {l3} in 3D"
+                );
             }
         }
     }
-    assert!(faces_seen.iter().all(|&n| n == 1), "{name}: every face appears once");
+    assert!(
+        faces_seen.iter().all(|&n| n == 1),
+        "{name}: every face appears once"
+    );
 
     // Exactly one tab per cut edge, and matching numbers.
     let mut tabs_on: HashMap<u32, usize> = HashMap::new();
@@ -189,36 +217,69 @@ fn check(name: &str, m: &Mesh, faces: usize) -> Option<String> {
     for (f, face) in sm.faces.iter().enumerate() {
         for i in 0..3 {
             let (a, bb) = (face[i], face[(i + 1) % 3]);
-            side_of.entry((a.min(bb), a.max(bb))).or_default().push((3 * f + i) as u32);
+            side_of
+                .entry((a.min(bb), a.max(bb)))
+                .or_default()
+                .push((3 * f + i) as u32);
         }
     }
     for &(h, n) in &pc.edge_numbers {
         let face = sm.faces[(h / 3) as usize];
         let (a, bb) = (face[(h % 3) as usize], face[((h % 3 + 1) % 3) as usize]);
         let sides = &side_of[&(a.min(bb), a.max(bb))];
-        let tab_count: usize = sides.iter().map(|s| tabs_on.get(s).copied().unwrap_or(0)).sum();
+        let tab_count: usize = sides
+            .iter()
+            .map(|s| tabs_on.get(s).copied().unwrap_or(0))
+            .sum();
         if sides.len() == 2 {
             assert_eq!(tab_count, 1, "{name}: cut edge {n} has {tab_count} tabs");
             let (t0, t1) = (&text_of[&sides[0]], &text_of[&sides[1]]);
-            assert_eq!((t0.len(), t1.len()), (1, 1), "{name}: edge {n}: one number per side");
-            assert_eq!(t0[0], t1[0], "{name}: edge {n}: both sides carry the same number");
+            assert_eq!(
+                (t0.len(), t1.len()),
+                (1, 1),
+                "{name}: edge {n}: one number per side"
+            );
+            assert_eq!(
+                t0[0], t1[0],
+                "{name}: edge {n}: both sides carry the same number"
+            );
             assert!(t0[0].trim_end_matches('.') == n.to_string());
         }
     }
-    assert_eq!(tabs_on.values().sum::<usize>(), pc.edge_numbers.len(), "{name}: tabs only on cut edges");
+    assert_eq!(
+        tabs_on.values().sum::<usize>(),
+        pc.edge_numbers.len(),
+        "{name}: tabs only on cut edges"
+    );
 
     // Inside the printable area.
     let page = options.page;
     for p in &pc.pieces {
         for q in &p.polygon {
-            assert!(q[0] >= page.margin_mm - 1e-6 && q[0] <= page.width_mm - page.margin_mm + 1e-6, "{name}: x {}", q[0]);
-            assert!(q[1] >= page.margin_mm - 1e-6 && q[1] <= page.height_mm - page.margin_mm - page.legend_mm + 1e-6, "{name}: y {}", q[1]);
+            assert!(
+                q[0] >= page.margin_mm - 1e-6 && q[0] <= page.width_mm - page.margin_mm + 1e-6,
+                "{name}: x {}",
+                q[0]
+            );
+            assert!(
+                q[1] >= page.margin_mm - 1e-6
+                    && q[1] <= page.height_mm - page.margin_mm - page.legend_mm + 1e-6,
+                "{name}: y {}",
+                q[1]
+            );
         }
     }
     let r = &pc.report;
     Some(format!(
         "{name:28} {faces:5} faces: {:3} islands {:2} pages {:4} tabs {:5} pieces, splits {}+{}, smallest tab {:.1} mm, number {:.1} mm",
-        r.islands, r.pages, r.tabs, c.pieces, r.splits_for_tabs, r.splits_for_pages, r.smallest_tab_mm.unwrap_or(0.0), r.smallest_number_mm.unwrap_or(0.0)
+        r.islands,
+        r.pages,
+        r.tabs,
+        c.pieces,
+        r.splits_for_tabs,
+        r.splits_for_pages,
+        r.smallest_tab_mm.unwrap_or(0.0),
+        r.smallest_number_mm.unwrap_or(0.0)
     ))
 }
 
@@ -231,7 +292,12 @@ fn nets_of_the_shared_meshes_obey_the_laws() {
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
         .unwrap()
         .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| matches!(p.extension().and_then(|e| e.to_str()), Some("obj" | "stl" | "ply" | "off")))
+        .filter(|p| {
+            matches!(
+                p.extension().and_then(|e| e.to_str()),
+                Some("obj" | "stl" | "ply" | "off")
+            )
+        })
         .collect();
     files.sort();
     assert!(!files.is_empty());
