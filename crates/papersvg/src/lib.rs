@@ -58,10 +58,11 @@ fn path_data(lines: &[&Polyline]) -> String {
     d
 }
 
-/// A light tint of `#rrggbb` (mixed 60% with white).
+/// The tab fill: the stock's colour `#rrggbb` mixed half and half with a light grey, so tabs
+/// show on every stock, white ones included.
 fn tint(color: &str) -> String {
     let c = |i: usize| u8::from_str_radix(&color[i..i + 2], 16).unwrap_or(0xe8) as f64;
-    let m = |v: f64| (0.4 * v + 0.6 * 255.0).round() as u8;
+    let m = |v: f64| (0.5 * v + 0.5 * 216.0).round() as u8;
     format!("#{:02x}{:02x}{:02x}", m(c(1)), m(c(3)), m(c(5)))
 }
 
@@ -160,19 +161,16 @@ pub fn page_document(page: &Page, title: &str, options: &SvgOptions) -> Document
                 .set("d", path_data(&[l])),
         );
     }
-    // The stock swatch beside the legend text.
+    // The stock swatch left of the legend text.
     if page.stock_color.len() == 7 {
-        let y = page
-            .texts
-            .iter()
-            .find(|t| t.role == Role::Legend)
-            .map_or(h - 10.0, |t| t.at[1]);
+        let first = page.texts.iter().find(|t| t.role == Role::Legend);
+        let (x, y) = first.map_or((10.0, h - 10.0), |t| (t.at[0] - 10.0, t.at[1]));
         legend = legend.add(
             Rectangle::new()
-                .set("x", num(w / 2.0 + 20.0))
-                .set("y", num(y - 3.0))
+                .set("x", num(x))
+                .set("y", num(y - 3.5))
                 .set("width", 8)
-                .set("height", 4)
+                .set("height", 6)
                 .set("fill", page.stock_color.clone())
                 .set("stroke", "#000")
                 .set("stroke-width", 0.2),

@@ -5,7 +5,7 @@
 //! axis-aligned (that box is aligned with a hull edge), then the boxes, padded by the spacing
 //! between islands, are packed by MaxRects with the best-short-side-fit rule (Jylänki, "A
 //! Thousand Ways to Pack the Bin", 2010), largest first, each box allowed a quarter turn. A new
-//! page opens when no page of the island's stock has room. Layout coordinates are page
+//! page opens when no page of the island's stock has room. Packing starts at the top-left corner. Layout coordinates are page
 //! millimetres with y up from the bottom-left corner; the printable area excludes the margin on
 //! every side and the legend band at the bottom.
 
@@ -307,7 +307,8 @@ pub fn layout(
             let lo = outlines[i]
                 .iter()
                 .fold(DVec2::splat(f64::INFINITY), |l, &p| l.min(rot.rotate(p)));
-            let target = page.origin() + DVec2::new(x, y);
+            // Pack from the top of the page down (y counts down from the printable top edge).
+            let target = page.origin() + DVec2::new(x, ph + sp - y - (rh + sp));
             placements[i] = Placement {
                 page: first_page + b,
                 motion: Rigid {

@@ -662,7 +662,7 @@ pub fn papercraft(
         p.texts.push(Text {
             role: Role::Legend,
             text: legend,
-            at: [page.margin_mm, y],
+            at: [page.margin_mm + 10.0, y],
             angle_deg: 0.0,
             size_mm: 3.0,
             side: None,
@@ -670,7 +670,7 @@ pub fn papercraft(
         p.texts.push(Text {
             role: Role::Legend,
             text: "cut: solid · mountain fold: dash-dot · valley fold: dashed · glue the shaded tabs under the edge with the same number".into(),
-            at: [page.margin_mm, y + 3.5],
+            at: [page.margin_mm + 10.0, y + 3.5],
             angle_deg: 0.0,
             size_mm: 2.0,
             side: None,
