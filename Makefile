@@ -51,7 +51,7 @@ bench:
 
 # Peers timed against tactile on the same inputs (PyTorch training, Blender's paper-model add-on).
 bench-peers: build
-	@echo "no peer benchmarks yet"
+	python3 bench/papercraft_peers.py --tactile $(TACTILE) --meshes $(SHARED_MESHES) --faces 1000,5000 --out bench/results
 
 lint:
 	$(CARGO) fmt --all -- --check

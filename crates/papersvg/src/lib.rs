@@ -219,3 +219,120 @@ pub fn page_file_names(drawing: &Drawing) -> Vec<String> {
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use unfold::drawing::{Page, Polyline, Text};
+
+    fn page() -> Page {
+        let line = |role, points: Vec<[f64; 2]>, closed, fold_deg| Polyline {
+            role,
+            points,
+            closed,
+            fold_deg,
+        };
+        Page {
+            width_mm: 100.0,
+            height_mm: 80.0,
+            stock: 1,
+            stock_name: "120 gsm paper".into(),
+            stock_color: "#f2f2f2".into(),
+            number: 1,
+            of: 2,
+            lines: vec![
+                line(
+                    Role::Cut,
+                    vec![[10.0, 10.0], [50.0, 10.0], [30.0, 40.0]],
+                    true,
+                    None,
+                ),
+                line(
+                    Role::Tab,
+                    vec![[10.0, 10.0], [50.0, 10.0], [45.0, 5.0], [15.0, 5.0]],
+                    true,
+                    None,
+                ),
+                line(
+                    Role::Mountain,
+                    vec![[10.0, 10.0], [30.0, 40.0]],
+                    false,
+                    Some(30.0),
+                ),
+                line(
+                    Role::Valley,
+                    vec![[50.0, 10.0], [30.0, 40.0]],
+                    false,
+                    Some(-12.5),
+                ),
+                line(
+                    Role::Mountain,
+                    vec![[20.0, 20.0], [40.0, 20.0]],
+                    false,
+                    Some(0.2),
+                ),
+            ],
+            texts: vec![
+                Text {
+                    role: Role::Number,
+                    text: "12".into(),
+                    at: [30.0, 8.0],
+                    angle_deg: 180.0,
+                    size_mm: 2.5,
+                    side: Some(3),
+                },
+                Text {
+                    role: Role::IslandId,
+                    text: "A".into(),
+                    at: [30.0, 25.0],
+                    angle_deg: 0.0,
+                    size_mm: 6.0,
+                    side: None,
+                },
+                Text {
+                    role: Role::Legend,
+                    text: "model <1> & co · 120 gsm paper".into(),
+                    at: [20.0, 75.0],
+                    angle_deg: 0.0,
+                    size_mm: 3.0,
+                    side: None,
+                },
+            ],
+        }
+    }
+
+    #[test]
+    fn page_matches_the_golden_file() {
+        let mut out = Vec::new();
+        write_page(&mut out, &page(), "test", &SvgOptions::default()).unwrap();
+        let got = String::from_utf8(out).unwrap();
+        let golden = include_str!("../tests/golden/page.svg");
+        if got != golden {
+            let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/golden/page.svg.new");
+            std::fs::write(path, &got).unwrap();
+            panic!("SVG differs from tests/golden/page.svg; the new output is in {path}");
+        }
+        // Sizes in mm, flat fold hidden, text escaped.
+        assert!(got.contains("width=\"100mm\"") && got.contains("viewBox=\"0 0 100 80\""));
+        assert!(!got.contains("M20,20"));
+        assert!(got.contains("&lt;1&gt; &amp; co"));
+    }
+
+    #[test]
+    fn file_names_name_the_stock_and_page() {
+        let d = Drawing {
+            title: String::new(),
+            pages: vec![
+                page(),
+                Page {
+                    number: 2,
+                    ..page()
+                },
+            ],
+        };
+        assert_eq!(
+            page_file_names(&d),
+            vec!["01-120-gsm-paper-1.svg", "02-120-gsm-paper-2.svg"]
+        );
+    }
+}

@@ -34,11 +34,7 @@ fn run(
     let locks = vec![false; positions.len()];
     let (count, error, options) = match target {
         Target::Faces(n) => (3 * n, 1.0f32, meshopt::SimplifyOptions::RegularizeLight),
-        Target::ErrorMm(e) => (
-            12,
-            e as f32,
-            meshopt::SimplifyOptions::ErrorAbsolute,
-        ),
+        Target::ErrorMm(e) => (12, e as f32, meshopt::SimplifyOptions::ErrorAbsolute),
     };
     let mut reached = 0.0f32;
     let out = meshopt::simplify_with_attributes_and_locks_decoder(

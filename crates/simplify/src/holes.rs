@@ -7,8 +7,8 @@
 //! oriented. The fan is exact for planar convex holes and a reasonable patch otherwise; the
 //! simplifier then smooths it into the surrounding surface.
 
+use mesh::Mesh;
 use mesh::topology::{Edges, half_edge_ends};
-use mesh::{Mesh, Vec3};
 
 /// What [`close_holes`] did.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
@@ -75,7 +75,7 @@ pub fn close_holes(mesh: &Mesh, values: Option<&[f32]>) -> (Mesh, Option<Vec<f32
             .sum::<glam::DVec3>()
             / cycle.len() as f64;
         let c = out.positions.len() as u32;
-        out.positions.push(Vec3::from(centre.as_vec3()));
+        out.positions.push(centre.as_vec3());
         if let (Some(ov), Some(v)) = (&mut out_values, values) {
             let mean = cycle
                 .iter()

@@ -123,7 +123,8 @@ impl Bin {
     /// Best short side fit: (short leftover, long leftover, x, y, turned); ties go to the
     /// lowest, then leftmost, free rectangle.
     fn find(&self, w: f64, h: f64) -> Option<(f64, f64, f64, f64, bool)> {
-        let mut best: Option<((f64, f64, f64, f64), f64, f64, bool)> = None;
+        type Key = (f64, f64, f64, f64);
+        let mut best: Option<(Key, f64, f64, bool)> = None;
         for r in &self.free {
             for (rw, rh, turned) in [(w, h, false), (h, w, true)] {
                 if rw <= r.w && rh <= r.h {

@@ -188,11 +188,14 @@ pub struct Papercraft {
     pub edge_numbers: Vec<(u32, usize)>,
 }
 
+/// Each face's cluster, the number of clusters, and each cluster's saliency range.
+type FaceClusters = (Vec<u32>, usize, Vec<[f64; 2]>);
+
 fn face_clusters(
     mesh: &Mesh,
     saliency: Option<&[f32]>,
     options: &PapercraftOptions,
-) -> Result<(Vec<u32>, usize, Vec<[f64; 2]>), PapercraftError> {
+) -> Result<FaceClusters, PapercraftError> {
     let Some(s) = saliency.filter(|_| options.clusters > 1) else {
         let range = saliency
             .map(|s| {

@@ -1,0 +1,304 @@
+//! `tactile papercraft` end to end on generated meshes: files, report, SVGs that render, and
+//! bad input (exit code 2 with a message that says what to do).
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn tactile(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_tactile"))
+        .args(args)
+        .output()
+        .expect("run tactile")
+}
+
+/// A closed UV sphere of radius 40 mm as OBJ text.
+fn sphere_obj(rings: usize, segments: usize, open: bool) -> String {
+    let r = 40.0f64;
+    let mut v = vec![(0.0, 0.0, r)];
+    for i in 1..rings {
+        let t = std::f64::consts::PI * i as f64 / rings as f64;
+        for j in 0..segments {
+            let a = std::f64::consts::TAU * j as f64 / segments as f64;
+            v.push((r * t.sin() * a.cos(), r * t.sin() * a.sin(), r * t.cos()));
+        }
+    }
+    v.push((0.0, 0.0, -r));
+    let south = v.len();
+    let id = |i: usize, j: usize| 2 + (i - 1) * segments + j % segments;
+    let mut f = Vec::new();
+    for j in 0..segments {
+        if !open {
+            f.push((1, id(1, j), id(1, j + 1)));
+        }
+        f.push((south, id(rings - 1, j + 1), id(rings - 1, j)));
+    }
+    for i in 1..rings - 1 {
+        for j in 0..segments {
+            f.push((id(i, j), id(i + 1, j), id(i + 1, j + 1)));
+            f.push((id(i, j), id(i + 1, j + 1), id(i, j + 1)));
+        }
+    }
+    let mut s = String::new();
+    for (x, y, z) in v {
+        s += &format!("v {x} {y} {z}\n");
+    }
+    for (a, b, c) in f {
+        s += &format!("f {a} {b} {c}\n");
+    }
+    s
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.display().to_string()
+}
+
+#[test]
+fn a_sphere_with_saliency_becomes_pages_per_stock_and_a_report() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = write(dir.path(), "ball.obj", &sphere_obj(16, 24, false));
+    // Saliency: height (canonical numbering = file order here).
+    let n = 2 + 15 * 24;
+    let mut csv = String::from("x,y,z,saliency\n");
+    let text = sphere_obj(16, 24, false);
+    for l in text.lines().filter(|l| l.starts_with("v ")).take(n) {
+        let z: f64 = l.split_whitespace().nth(3).unwrap().parse().unwrap();
+        csv += &format!("0,0,{z},{}\n", z / 40.0);
+    }
+    let sal = write(dir.path(), "ball.csv", &csv);
+    let out = dir.path().join("net");
+    let o = tactile(&[
+        "papercraft",
+        &mesh,
+        "--units",
+        "mm",
+        "--saliency",
+        &sal,
+        "--faces",
+        "300",
+        "--clusters",
+        "3",
+        "--height-mm",
+        "120",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("report.json")).unwrap()).unwrap();
+    let pc = &report["papercraft"];
+    assert!(pc["faces"].as_u64().unwrap() <= 300);
+    assert_eq!(pc["clusters"], 3);
+    assert_eq!(pc["overlaps"], 0);
+    assert_eq!(pc["tabs"], pc["cut_edges"]);
+    let stocks = pc["stocks"].as_array().unwrap();
+    let used: Vec<&str> = stocks
+        .iter()
+        .filter(|s| s["pages"].as_u64().unwrap() > 0)
+        .map(|s| s["name"].as_str().unwrap())
+        .collect();
+    // Three clusters over four stocks: flimsiest, one middle, sturdiest.
+    assert_eq!(used, vec!["80 gsm paper", "160 gsm card", "300 gsm card"]);
+    let files: Vec<String> = report["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f.as_str().unwrap().to_string())
+        .collect();
+    assert_eq!(files.len() as u64, pc["pages"].as_u64().unwrap());
+    for f in &files {
+        let svg = std::fs::read_to_string(out.join(f)).unwrap();
+        assert!(svg.contains("width=\"210mm\"") && svg.contains("height=\"297mm\""));
+    }
+    assert!(out.join("simplified.obj").exists());
+    // Every page renders.
+    if Command::new("rsvg-convert")
+        .arg("--version")
+        .output()
+        .is_err()
+    {
+        eprintln!("note: rsvg-convert not installed; skipping the render check");
+        return;
+    }
+    for f in &files {
+        let png = dir.path().join(format!("{f}.png"));
+        let r = Command::new("rsvg-convert")
+            .args([
+                "-d",
+                "50",
+                "-p",
+                "50",
+                "-o",
+                png.to_str().unwrap(),
+                out.join(f).to_str().unwrap(),
+            ])
+            .output()
+            .unwrap();
+        assert!(
+            r.status.success(),
+            "{f}: {}",
+            String::from_utf8_lossy(&r.stderr)
+        );
+        let bytes = std::fs::read(&png).unwrap();
+        assert!(bytes.starts_with(b"\x89PNG") && bytes.len() > 1000);
+    }
+}
+
+#[test]
+fn same_inputs_give_the_same_bytes() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = write(dir.path(), "ball.obj", &sphere_obj(12, 16, false));
+    let run = |name: &str| {
+        let out = dir.path().join(name);
+        let o = tactile(&[
+            "papercraft",
+            &mesh,
+            "--units",
+            "mm",
+            "--faces",
+            "200",
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success());
+        let mut files: Vec<_> = std::fs::read_dir(&out)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .collect();
+        files.sort();
+        files
+            .iter()
+            .filter(|p| p.extension().is_some_and(|e| e == "svg"))
+            .map(|p| std::fs::read(p).unwrap())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(run("a"), run("b"));
+}
+
+#[test]
+fn open_meshes_are_capped_and_say_so() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = write(dir.path(), "cup.obj", &sphere_obj(10, 16, true));
+    let out = dir.path().join("net");
+    let o = tactile(&[
+        "papercraft",
+        &mesh,
+        "--units",
+        "mm",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("the mesh is open") && err.contains("--keep-holes"),
+        "{err}"
+    );
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("report.json")).unwrap()).unwrap();
+    assert_eq!(report["simplify"]["holes"]["holes"], 1);
+    assert_eq!(report["papercraft"]["free_edges"], 0);
+}
+
+#[test]
+fn bad_requests_exit_2_with_the_fix() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = write(dir.path(), "ball.obj", &sphere_obj(8, 10, false));
+    let out = dir.path().join("net");
+    let o = out.to_str().unwrap();
+    let check = |args: &[&str], needle: &str| {
+        let r = tactile(args);
+        assert_eq!(r.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert!(err.contains(needle), "{args:?}: {err}");
+    };
+    check(
+        &[
+            "papercraft",
+            &mesh,
+            "--units",
+            "mm",
+            "--faces",
+            "3",
+            "-o",
+            o,
+        ],
+        "at least 4",
+    );
+    check(
+        &[
+            "papercraft",
+            &mesh,
+            "--units",
+            "mm",
+            "--faces",
+            "100000",
+            "-o",
+            o,
+        ],
+        "or fewer",
+    );
+    check(
+        &[
+            "papercraft",
+            &mesh,
+            "--units",
+            "mm",
+            "--page",
+            "30x30",
+            "-o",
+            o,
+        ],
+        "use --scale",
+    );
+    check(
+        &[
+            "papercraft",
+            &mesh,
+            "--units",
+            "mm",
+            "--page",
+            "bogus",
+            "-o",
+            o,
+        ],
+        "a4, a3, letter",
+    );
+    let sal = write(dir.path(), "short.json", "[1, 2, 3]");
+    check(
+        &[
+            "papercraft",
+            &mesh,
+            "--units",
+            "mm",
+            "--saliency",
+            &sal,
+            "-o",
+            o,
+        ],
+        "one value per vertex",
+    );
+    let stocks = write(
+        dir.path(),
+        "s.toml",
+        "name = \"x\"\n[[stock]]\nname = \"card\"\ngrammage_gsm = 300\n[[stock]]\nname = \"paper\"\ngrammage_gsm = 80\n",
+    );
+    check(
+        &[
+            "papercraft",
+            &mesh,
+            "--units",
+            "mm",
+            "--stocks",
+            &stocks,
+            "-o",
+            o,
+        ],
+        "flimsiest to sturdiest",
+    );
+    assert!(
+        !out.exists() || std::fs::read_dir(&out).unwrap().next().is_none(),
+        "no partial output"
+    );
+}
