@@ -13,6 +13,31 @@
 
 use glam::DVec2;
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+
+/// A multiply-rotate hasher for the grid's small integer keys (the std SipHash is a tenth of
+/// the unfolder's time otherwise). Deterministic: no random seed.
+#[derive(Default, Clone, Copy)]
+pub struct CellHasher(u64);
+
+impl Hasher for CellHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(b as u64);
+        }
+    }
+    fn write_i32(&mut self, i: i32) {
+        self.write_u64(i as u32 as u64);
+    }
+    fn write_u64(&mut self, i: u64) {
+        self.0 = (self.0.rotate_left(5) ^ i).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+}
+
+type CellMap = HashMap<(i32, i32), Vec<u32>, BuildHasherDefault<CellHasher>>;
 
 /// Whether the interiors of convex polygons `a` and `b` overlap by more than `eps` (see the module
 /// docs). Either winding; degenerate edges are skipped.
@@ -68,14 +93,14 @@ pub fn bounds(p: &[DVec2]) -> (DVec2, DVec2) {
 #[derive(Clone, Debug)]
 pub struct Grid {
     cell: f64,
-    cells: HashMap<(i32, i32), Vec<u32>>,
+    cells: CellMap,
 }
 
 impl Grid {
     pub fn new(cell: f64) -> Grid {
         Grid {
             cell: cell.max(1e-9),
-            cells: HashMap::new(),
+            cells: CellMap::default(),
         }
     }
 

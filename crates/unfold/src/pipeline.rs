@@ -166,6 +166,9 @@ pub struct PapercraftReport {
     pub splits_for_pages: usize,
     /// Joins of the spanning forest: made, and refused by each rule; seams closed.
     pub joins: crate::islands::JoinStats,
+    /// Cut edges left without a tab because no island cut could make room (0 unless a face is
+    /// degenerate).
+    pub edges_without_tab: usize,
     /// The smallest tab height and edge-number size used, mm.
     pub smallest_tab_mm: Option<f64>,
     pub smallest_number_mm: Option<f64>,
@@ -359,32 +362,38 @@ pub fn papercraft(
         })
         .collect();
     let (mut splits_for_tabs, mut splits_for_pages) = (0, 0);
+    let mut previous: Option<(Vec<Tab>, Vec<bool>)> = None;
+    let mut untabbed = 0;
     let tabs: Vec<Tab> = loop {
-        let tabs = match place_tabs(&net, &gluing, &options.tabs, options.eps_mm) {
-            Ok(t) => t,
-            Err(conflicts) => {
-                let mut done = vec![false; net.islands.len()];
-                for c in conflicts {
-                    let isl = net.face_island[c.face as usize] as usize;
-                    if done[isl] || net.face_island[c.blocker as usize] as usize != isl {
-                        continue;
-                    }
-                    let path = fold_path(&net, &gluing, c.face, c.blocker);
-                    let cut = if path.is_empty() {
-                        balanced_fold(&net, &gluing, isl, &areas)
-                    } else {
-                        Some(path[path.len() / 2])
-                    };
-                    if let Some(h) = cut {
-                        done[isl] = true;
-                        done.push(true);
-                        cut_fold(&mut net, &gluing, h);
-                        splits_for_tabs += 1;
-                    }
+        let keep = previous.as_ref().map(|(t, c)| (t.as_slice(), c.as_slice()));
+        let (tabs, conflicts) = place_tabs(&net, &gluing, &options.tabs, options.eps_mm, keep);
+        let mut changed = vec![false; net.islands.len()];
+        if !conflicts.is_empty() {
+            for c in &conflicts {
+                let isl = net.face_island[c.face as usize] as usize;
+                if changed[isl] || net.face_island[c.blocker as usize] as usize != isl {
+                    continue;
                 }
+                let path = fold_path(&net, &gluing, c.face, c.blocker);
+                let cut = if path.is_empty() {
+                    balanced_fold(&net, &gluing, isl, &areas)
+                } else {
+                    Some(path[path.len() / 2])
+                };
+                if let Some(h) = cut {
+                    changed[isl] = true;
+                    changed.push(true);
+                    cut_fold(&mut net, &gluing, h);
+                    splits_for_tabs += 1;
+                }
+            }
+            if changed.iter().any(|&c| c) {
+                previous = Some((tabs, changed));
                 continue;
             }
-        };
+            // Nothing left to cut (a single face with no room): those edges go without a tab.
+            untabbed = conflicts.len();
+        }
         // Islands too large for a page with their tabs.
         let mut tab_points: Vec<Vec<DVec2>> = vec![Vec::new(); net.islands.len()];
         for t in &tabs {
@@ -402,12 +411,16 @@ pub fn papercraft(
         if oversize.is_empty() {
             break tabs;
         }
+        let mut changed = vec![false; net.islands.len()];
         for i in oversize {
             if let Some(h) = balanced_fold(&net, &gluing, i, &areas) {
+                changed[i] = true;
+                changed.push(true);
                 cut_fold(&mut net, &gluing, h);
                 splits_for_pages += 1;
             }
         }
+        previous = Some((tabs, changed));
     };
     progress.advance(1);
 
@@ -745,6 +758,7 @@ pub fn papercraft(
         splits_for_tabs,
         splits_for_pages,
         joins: net.stats,
+        edges_without_tab: untabbed,
         smallest_tab_mm: tabs.iter().map(|t| t.height).reduce(f64::min),
         smallest_number_mm: smallest_number,
         overlaps,

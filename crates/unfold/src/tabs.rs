@@ -145,14 +145,18 @@ fn end_angles(free: f64) -> Vec<f64> {
 }
 
 /// Places tabs on every cut edge of `net`; see the module docs. `eps` is the overlap tolerance.
+/// `keep` carries the tabs of an earlier call and which islands changed since (by current island
+/// index): tabs of edges between unchanged islands stay as they were. Returns the tabs and the
+/// edges that got none.
 pub fn place_tabs(
     net: &Net,
     gluing: &Gluing,
     options: &TabOptions,
     eps: f64,
-) -> Result<Vec<Tab>, Vec<Conflict>> {
+    keep: Option<(&[Tab], &[bool])>,
+) -> (Vec<Tab>, Vec<Conflict>) {
     if options.mode == TabMode::None {
-        return Ok(Vec::new());
+        return (Vec::new(), Vec::new());
     }
     let mean = {
         let g: Vec<f64> = gluing.length.iter().copied().filter(|&l| l > 0.0).collect();
@@ -240,8 +244,30 @@ pub fn place_tabs(
         ix.tabs.insert(lo, hi, ix.tab_list.len() as u32);
         ix.tab_list.push((t.side, t.polygon));
     };
+    let mut tabs = Vec::new();
+    let island_of = |h: u32| net.face_island[(h / 3) as usize] as usize;
+    let mut kept_pair: HashMap<u32, ()> = HashMap::new();
+    if let Some((old, changed)) = keep {
+        for t in old {
+            let p = gluing.partner[t.side as usize];
+            let unchanged = |h: u32| !changed.get(island_of(h)).copied().unwrap_or(true);
+            if !net.fold[t.side as usize]
+                && !net.closed[t.side as usize]
+                && unchanged(t.side)
+                && unchanged(p)
+            {
+                add(t, &mut index);
+                tabs.push(t.clone());
+                kept_pair.insert(t.side.min(p), ());
+            }
+        }
+    }
     // Pass 1: which sides have room, faces only. Pairs with fewer options go first.
-    let pairs = net.cut_pairs(gluing);
+    let pairs: Vec<(u32, u32)> = net
+        .cut_pairs(gluing)
+        .into_iter()
+        .filter(|(h, _)| !kept_pair.contains_key(h))
+        .collect();
     let room: Vec<(bool, bool)> = pairs
         .iter()
         .map(|&(h, p)| {
@@ -253,7 +279,6 @@ pub fn place_tabs(
         .collect();
     let mut order: Vec<usize> = (0..pairs.len()).collect();
     order.sort_by_key(|&i| (u8::from(room[i].0) + u8::from(room[i].1), i));
-    let mut tabs = Vec::new();
     let mut conflicts = Vec::new();
     for i in order {
         let (h, p) = pairs[i];
@@ -312,11 +337,7 @@ pub fn place_tabs(
         }
     }
     tabs.sort_by_key(|t| t.side);
-    if conflicts.is_empty() {
-        Ok(tabs)
-    } else {
-        Err(conflicts)
-    }
+    (tabs, conflicts)
 }
 
 #[cfg(test)]
