@@ -25,8 +25,9 @@ pub struct Gluing {
     pub fold_angle: Vec<f64>,
     /// Length of every half-edge, mm.
     pub length: Vec<f64>,
-    /// Edges with more than two faces, split into sheets.
+    /// Edges with more than two faces, split into sheets, and some of them (vertex pairs).
     pub non_manifold_edges: usize,
+    pub non_manifold_examples: Vec<[u32; 2]>,
     /// Half-edges left without a partner (free edges of the model).
     pub free_sides: usize,
     /// Example free edges (vertex pairs), for messages.
@@ -52,6 +53,7 @@ pub fn glue(mesh: &Mesh, pos: &[DVec3]) -> Gluing {
     let edges = Edges::build(faces);
     let mut partner = vec![NONE; n];
     let mut non_manifold_edges = 0;
+    let mut non_manifold_examples = Vec::new();
     let ends = |h: u32| half_edge_ends(faces, h);
     for e in 0..edges.len() {
         if edges.is_degenerate(e) {
@@ -69,6 +71,9 @@ pub fn glue(mesh: &Mesh, pos: &[DVec3]) -> Gluing {
             continue;
         }
         non_manifold_edges += 1;
+        if non_manifold_examples.len() < 10 {
+            non_manifold_examples.push(edges.edges[e]);
+        }
         // Sort the sides by the angle of their face's third vertex around the edge.
         let [lo, hi] = edges.edges[e];
         let (o, axis) = (
@@ -131,6 +136,7 @@ pub fn glue(mesh: &Mesh, pos: &[DVec3]) -> Gluing {
         fold_angle,
         length,
         non_manifold_edges,
+        non_manifold_examples,
         free_sides,
         free_examples,
     }

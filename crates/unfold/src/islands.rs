@@ -13,7 +13,14 @@
 //!   edge left cut there becomes a slit too narrow for a glue tab: the gap left is the vertex's
 //!   angle deficit `2 pi - sum of its face angles`, and it must be at least `min_slit_deg`
 //!   (default 25 degrees), or so small (under `close_mm` across the slit's far end, default 0.1
-//!   mm, about one sheet's thickness) that [`close_seams`] will join the paper across it.
+//!   mm, about one sheet's thickness) that [`close_seams`] will join the paper across it; more
+//!   generally, no glued edge whose two faces the join brings into one island may end up with its
+//!   two copies closer than the room a tab needs (`tab_fraction` of `min(tab_mm, length / 2)`)
+//!   while meeting at less than `min_slit_deg`, unless they close.
+//!
+//! Such slits would need sliver tabs (Blender's add-on draws them, or lets tabs overlap faces);
+//! refusing them costs islands instead: about twice Blender's count on smooth meshes (see
+//! `bench/results/papercraft-peers.md`).
 //!
 //! Refused edges are cuts. The smaller island always moves into the larger one's frame, so each
 //! face moves O(log n) times and the whole forest costs O(n log n) motions plus the grid look-ups.

@@ -154,6 +154,10 @@ pub struct PapercraftReport {
     /// Edges with one face (free edges: cut, no tab, no number).
     pub free_edges: usize,
     pub non_manifold_edges_split: usize,
+    /// Some of them, as vertex pairs of the (simplified) mesh.
+    pub non_manifold_edge_examples: Vec<[u32; 2]>,
+    /// Some free edges (vertex pairs), when the mesh is open.
+    pub free_edge_examples: Vec<[u32; 2]>,
     pub clusters: usize,
     /// Upper saliency bound of each cluster.
     pub cluster_ranges: Vec<[f64; 2]>,
@@ -749,6 +753,8 @@ pub fn papercraft(
         flat_folds,
         free_edges: gluing.free_sides,
         non_manifold_edges_split: gluing.non_manifold_edges,
+        non_manifold_edge_examples: gluing.non_manifold_examples.clone(),
+        free_edge_examples: gluing.free_examples.clone(),
         clusters: k,
         cluster_ranges,
         scale,

@@ -218,6 +218,23 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
     )
     .map_err(|e| bad_input(format!("{}: {e}", args.mesh.display())))?;
 
+    let r = &net.report;
+    if r.non_manifold_edges_split > 0 {
+        ui.note(format!(
+            "{}: {} edges have more than two faces (for example vertex pairs {:?} of simplified.obj); each was split into sheets of two faces by the angle around the edge; to choose yourself, remove the extra faces in a modeller",
+            args.mesh.display(),
+            r.non_manifold_edges_split,
+            &r.non_manifold_edge_examples[..r.non_manifold_edge_examples.len().min(3)]
+        ));
+    }
+    if r.free_edges > 0 {
+        ui.note(format!(
+            "{}: {} free edges stay open: cut, with no tab or number (for example vertex pairs {:?} of simplified.obj); drop --keep-holes to cap holes",
+            args.mesh.display(),
+            r.free_edges,
+            &r.free_edge_examples[..r.free_edge_examples.len().min(3)]
+        ));
+    }
     let mut out = OutputDir::create(&args.out)?;
     let names = papersvg::page_file_names(&net.drawing);
     let svg_options = papersvg::SvgOptions::default();
