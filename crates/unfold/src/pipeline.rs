@@ -225,6 +225,12 @@ fn face_clusters(
     ))
 }
 
+/// A scale factor with up to four significant decimals and no trailing zeros.
+fn trim_number(x: f64) -> String {
+    let s = format!("{x:.4}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
 fn to_page(p: DVec2, page: &PageSpec) -> [f64; 2] {
     [p.x, page.height_mm - p.y]
 }
@@ -668,7 +674,7 @@ pub fn papercraft(
     let scale_text = if (scale - 1.0).abs() < 1e-9 {
         "real size (1:1)".to_string()
     } else {
-        format!("scale {:.4} (paper mm per model mm)", scale)
+        format!("scale {}:1", trim_number(scale))
     };
     for p in &mut drawing.pages {
         let y = page.height_mm - page.margin_mm - 0.3 * page.legend_mm;
