@@ -1,0 +1,204 @@
+//! Depth patches, the network's input (paper section 4.1 and figure 3: a 75 x 75 window of the
+//! 300 x 300 depth image around the projected vertex, subsampled by 5 to 15 x 15 = 225 values).
+//!
+//! Window, stride and background are settings ([`PatchOptions`]). Sample `k` of a row or column
+//! lies `k * stride + stride / 2 - window / 2` pixels from the centre pixel (integer division:
+//! -35, -30, ..., 35 by default), so the patch is centred on the pixel its vertex falls in.
+//!
+//! Depth normalisation (the paper does not say; this is the choice the prototype validated):
+//! each value is `(depth - centre depth) / depth unit`, where the centre depth is the depth the
+//! view shows at the centre pixel (for a visible vertex, its own depth within the visibility
+//! tolerance; for a centre pixel on the background, the vertex's own depth) and the depth unit is
+//! the bounding-sphere radius in fit mode (see [`crate::views::Frame::depth_unit_mm`] for
+//! physical mode). Positive values are farther than the centre. Values are clamped to
+//! `[-background, background]`, and pixels outside the mesh or the image get `background`
+//! (default 2, as far as any surface of the bounding sphere can lie behind the centre: "far").
+//! A patch therefore depends only on the view and its centre pixel, which lets inference compute
+//! each view's pixels once.
+
+use crate::SaliencyError;
+use crate::depth::DepthView;
+use serde::{Deserialize, Serialize};
+
+/// Patch geometry and depth normalisation.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PatchOptions {
+    /// Side of the window around the vertex, in pixels (default 75).
+    pub window_px: u32,
+    /// Subsampling step in pixels (default 5): the patch is `window_px / stride_px` samples on a
+    /// side (15).
+    pub stride_px: u32,
+    /// The value of background pixels and the clamp on relative depths, in depth units
+    /// (default 2).
+    pub background: f32,
+}
+
+impl Default for PatchOptions {
+    fn default() -> PatchOptions {
+        PatchOptions {
+            window_px: 75,
+            stride_px: 5,
+            background: 2.0,
+        }
+    }
+}
+
+impl PatchOptions {
+    /// Samples on a side.
+    pub fn side(&self) -> usize {
+        (self.window_px / self.stride_px.max(1)) as usize
+    }
+
+    /// Values in a patch (the network's input size).
+    pub fn inputs(&self) -> usize {
+        self.side() * self.side()
+    }
+
+    /// Pixel offsets of the samples along a row or column.
+    pub fn offsets(&self) -> Vec<i32> {
+        let (w, s) = (self.window_px as i32, self.stride_px as i32);
+        (0..self.side() as i32)
+            .map(|k| k * s + s / 2 - w / 2)
+            .collect()
+    }
+
+    pub fn validate(&self) -> Result<(), SaliencyError> {
+        let bad = |m: String| Err(SaliencyError::Options(m));
+        if self.stride_px == 0 || self.window_px == 0 {
+            return bad(format!(
+                "patch window {} px, stride {} px: both must be at least 1",
+                self.window_px, self.stride_px
+            ));
+        }
+        if self.stride_px > self.window_px || self.window_px > 4096 {
+            return bad(format!(
+                "patch window {} px with stride {} px: the stride must not exceed the window, and the window must be at most 4096 px",
+                self.window_px, self.stride_px
+            ));
+        }
+        if !(self.background > 0.0 && self.background.is_finite()) {
+            return bad(format!(
+                "patch background {}: give a positive number",
+                self.background
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Extracts patches from one view with fixed settings.
+#[derive(Clone, Debug)]
+pub struct Sampler {
+    offsets: Vec<i32>,
+    background: f32,
+    inv_unit: f32,
+}
+
+impl Sampler {
+    /// A sampler for patches in `depth_unit_mm` units.
+    pub fn new(options: &PatchOptions, depth_unit_mm: f32) -> Sampler {
+        Sampler {
+            offsets: options.offsets(),
+            background: options.background,
+            inv_unit: 1.0 / depth_unit_mm,
+        }
+    }
+
+    pub fn inputs(&self) -> usize {
+        self.offsets.len() * self.offsets.len()
+    }
+
+    /// The reference depth of a patch centred at pixel (x, y): the depth shown there, or
+    /// `vertex_depth` when the pixel is background.
+    #[inline]
+    pub fn center_depth(view: &DepthView, x: u32, y: u32, vertex_depth: f32) -> f32 {
+        let z = &view.zbuffer;
+        let d = z.depth[z.index(x, y)];
+        if d.is_finite() { d } else { vertex_depth }
+    }
+
+    /// Writes the patch centred at pixel (x, y) with reference depth `z_ref` (mm) into `out`
+    /// (row-major, `inputs()` values).
+    pub fn extract(&self, view: &DepthView, x: u32, y: u32, z_ref: f32, out: &mut [f32]) {
+        let z = &view.zbuffer;
+        let (w, h) = (z.width as i32, z.height as i32);
+        let side = self.offsets.len();
+        let (bg, inv) = (self.background, self.inv_unit);
+        for (r, &dy) in self.offsets.iter().enumerate() {
+            let row = &mut out[r * side..(r + 1) * side];
+            let py = y as i32 + dy;
+            if py < 0 || py >= h {
+                row.fill(bg);
+                continue;
+            }
+            let line = &z.depth[(py * w) as usize..((py + 1) * w) as usize];
+            for (o, &dx) in row.iter_mut().zip(&self.offsets) {
+                let px = x as i32 + dx;
+                *o = if px < 0 || px >= w {
+                    bg
+                } else {
+                    // Background pixels hold +infinity, which the clamp turns into `bg`.
+                    ((line[px as usize] - z_ref) * inv).clamp(-bg, bg)
+                };
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::depth::render_views;
+    use crate::synthetic::cube;
+    use crate::views::{Frame, ViewOptions, viewpoints};
+    use glam::Quat;
+
+    #[test]
+    fn default_geometry_is_15_by_15_centred() {
+        let o = PatchOptions::default();
+        assert_eq!(o.side(), 15);
+        assert_eq!(o.inputs(), 225);
+        let off = o.offsets();
+        assert_eq!(off[0], -35);
+        assert_eq!(off[7], 0);
+        assert_eq!(off[14], 35);
+        let o = PatchOptions {
+            window_px: 9,
+            stride_px: 3,
+            ..o
+        };
+        assert_eq!(o.offsets(), vec![-3, 0, 3]);
+    }
+
+    #[test]
+    fn a_patch_on_a_cube_face_is_flat_and_background_beyond_its_edge() {
+        let m = cube(20.0, 4);
+        let o = ViewOptions::default();
+        let frame = Frame::new(&m, &o).unwrap();
+        let views = render_views(&m, &frame, &viewpoints(&o.directions, Quat::IDENTITY));
+        let p = PatchOptions::default();
+        let s = Sampler::new(&p, frame.depth_unit_mm);
+        let v = &views[4];
+        let mut out = vec![0.0; 225];
+        let zr = Sampler::center_depth(v, 150, 150, 0.0);
+        s.extract(v, 150, 150, zr, &mut out);
+        // The face spans 20 mm / (2 * 17.3 mm / 0.9 / 300 px) = 156 px: the whole 71-pixel
+        // window lies on the flat face.
+        assert!(out.iter().all(|&x| x.abs() < 1e-6), "{out:?}");
+        // Centred on the face's left edge, the left half is background.
+        let left = (150.0 - 10.0 / v.mm_per_pixel()).round() as u32 + 1;
+        let zr = Sampler::center_depth(v, left, 150, 0.0);
+        s.extract(v, left, 150, zr, &mut out);
+        for r in 0..15 {
+            assert_eq!(out[r * 15], 2.0);
+            assert!(out[r * 15 + 14].abs() < 1e-6);
+        }
+        // A corner view: depths grow away from the nearest corner, in radius units.
+        let v = &views[6];
+        let zr = Sampler::center_depth(v, 150, 150, 0.0);
+        s.extract(v, 150, 150, zr, &mut out);
+        assert!(out[7 * 15 + 7].abs() < 0.05);
+        assert!(out.iter().all(|&x| x >= -0.05));
+        assert!(out[0] > 0.1);
+    }
+}
