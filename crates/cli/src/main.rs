@@ -2,10 +2,12 @@
 //! (units, file names in messages), calls the library stages, writes outputs atomically, and maps
 //! errors to exit codes: 0 success, 2 bad input or usage, 1 any other failure.
 
+mod colormap;
 mod commands;
 mod errors;
 mod fsutil;
 mod input;
+mod model_arg;
 mod saliency_file;
 mod ui;
 
@@ -29,6 +31,13 @@ enum Command {
     Info(commands::info::Args),
     /// Weld, drop degenerate and duplicate faces, orient consistently and outward; write OUT.
     Repair(commands::repair::Args),
+    /// Learn a saliency model from pairwise comparisons (a rankings file); write the model and
+    /// its loss curve.
+    Train(commands::train::Args),
+    /// Per-vertex saliency and confidence of a mesh with a model; CSV, PLY or JSON.
+    Saliency(commands::saliency::Args),
+    /// Each view's depth image and per-pixel saliency as PNG (paper figure 10).
+    Views(commands::views::Args),
 }
 
 fn main() {
@@ -37,6 +46,9 @@ fn main() {
     let result = match cli.command {
         Command::Info(a) => commands::info::run(a, &ui),
         Command::Repair(a) => commands::repair::run(a, &ui),
+        Command::Train(a) => commands::train::run(a, &ui),
+        Command::Saliency(a) => commands::saliency::run(a, &ui),
+        Command::Views(a) => commands::views::run(a, &ui),
     };
     if let Err(err) = result {
         eprintln!("error: {err:#}");

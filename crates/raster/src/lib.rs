@@ -15,4 +15,4 @@ mod camera;
 mod zbuffer;
 
 pub use camera::Camera;
-pub use zbuffer::{NO_FACE, ZBuffer, barycentric, rasterize, rasterize_into};
+pub use zbuffer::{NO_FACE, ZBuffer, barycentric, rasterize, rasterize_into, rasterize_serial};

@@ -52,6 +52,19 @@ pub fn rasterize(screen: &[Vec3], faces: &[[u32; 3]], width: u32, height: u32) -
     z
 }
 
+/// Like [`rasterize`] but on the calling thread only (same result): for callers that already
+/// render many images in parallel, where banding would only add binning work.
+pub fn rasterize_serial(screen: &[Vec3], faces: &[[u32; 3]], width: u32, height: u32) -> ZBuffer {
+    let mut z = ZBuffer::new(width, height);
+    let (w, h) = (width as usize, height as usize);
+    if w > 0 && h > 0 {
+        for (f, tri) in faces.iter().enumerate() {
+            draw(&mut z.depth, &mut z.face, w, 0, h, screen, tri, f as u32);
+        }
+    }
+    z
+}
+
 /// Rows per parallel band.
 const BAND: usize = 64;
 
@@ -117,6 +130,38 @@ fn top_left(a: Vec2, b: Vec2) -> bool {
     (d.y == 0.0 && d.x > 0.0) || d.y < 0.0
 }
 
+#[inline(always)]
+fn min3(a: f32, b: f32, c: f32) -> f32 {
+    let m = if a < b { a } else { b };
+    if m < c { m } else { c }
+}
+
+#[inline(always)]
+fn max3(a: f32, b: f32, c: f32) -> f32 {
+    let m = if a > b { a } else { b };
+    if m > c { m } else { c }
+}
+
+/// The pixels `lo..=hi` (clipped to `start..end`) whose centres `i + 0.5` lie in `[lo_f, hi_f]`:
+/// `ceil(lo_f - 0.5)` and `floor(hi_f - 0.5)`, computed without libm calls. Rounding can only
+/// widen the span by a pixel, which the exact inside test then rejects, so the output is the
+/// same as with exact rounding.
+#[inline(always)]
+fn pixel_span(lo_f: f32, hi_f: f32, start: i64, end: i64) -> (i64, i64) {
+    const OFF: f32 = 4.0;
+    let (s, e) = (start as f32 - 2.0, end as f32 + 2.0);
+    // Clamp into [start - 2, end + 2] (comparisons also turn NaN into the bounds) and shift
+    // positive so truncation is floor.
+    let l = if lo_f - 0.5 > s { lo_f - 0.5 } else { s };
+    let l = if l < e { l } else { e } + OFF;
+    let h = if hi_f - 0.5 > s { hi_f - 0.5 } else { s };
+    let h = if h < e { h } else { e } + OFF;
+    let lt = l as i64;
+    let first = lt + ((lt as f32) < l) as i64 - OFF as i64;
+    let last = h as i64 - OFF as i64;
+    (first.max(start), last.min(end - 1))
+}
+
 /// Draws one triangle into rows `y0..y1` of the buffer slices (which start at row `y0`).
 #[inline]
 fn draw(
@@ -130,6 +175,22 @@ fn draw(
     f: u32,
 ) {
     let [mut a, mut b, c] = tri.map(|v| screen[v as usize]);
+    // Only pixels whose centres (x + 0.5, y + 0.5) lie inside the bounding box can be covered:
+    // this tight box makes most sub-pixel triangles of dense meshes exit here, before any other
+    // work.
+    let (minx, maxx) = pixel_span(min3(a.x, b.x, c.x), max3(a.x, b.x, c.x), 0, w as i64);
+    if minx > maxx {
+        return;
+    }
+    let (miny, maxy) = pixel_span(
+        min3(a.y, b.y, c.y),
+        max3(a.y, b.y, c.y),
+        y0 as i64,
+        y1 as i64,
+    );
+    if miny > maxy {
+        return;
+    }
     let mut area = edge(a.truncate(), b.truncate(), c.truncate());
     if !(area.abs() > 0.0) || !area.is_finite() {
         return;
@@ -139,13 +200,6 @@ fn draw(
         area = -area;
     }
     let (a2, b2, c2) = (a.truncate(), b.truncate(), c.truncate());
-    let minx = a.x.min(b.x).min(c.x).floor().max(0.0) as i64;
-    let maxx = (a.x.max(b.x).max(c.x).ceil() as i64).min(w as i64 - 1);
-    let miny = (a.y.min(b.y).min(c.y).floor().max(y0 as f32)) as i64;
-    let maxy = (a.y.max(b.y).max(c.y).ceil() as i64).min(y1 as i64 - 1);
-    if minx > maxx || miny > maxy {
-        return;
-    }
     // Edge functions: w0 for edge b->c (weight of a), w1 for c->a (weight of b), w2 for a->b.
     // A pixel centre exactly on an edge belongs to the triangle only for top and left edges.
     let (tl0, tl1, tl2) = (top_left(b2, c2), top_left(c2, a2), top_left(a2, b2));
@@ -289,6 +343,7 @@ mod tests {
             draw(&mut ser.depth, &mut ser.face, 300, 0, 300, &s, t, k as u32);
         }
         assert_eq!(par, ser);
+        assert_eq!(rasterize_serial(&s, &f, 300, 300), ser);
     }
 
     #[test]

@@ -7,7 +7,7 @@
 use crate::views::{Frame, Viewpoint};
 use glam::Vec3;
 use mesh::Mesh;
-use raster::{Camera, ZBuffer, rasterize};
+use raster::{Camera, ZBuffer, rasterize_serial};
 use rayon::prelude::*;
 
 /// One rendered view.
@@ -38,7 +38,8 @@ pub fn render_views(mesh: &Mesh, frame: &Frame, views: &[Viewpoint]) -> Vec<Dept
 pub fn render_view(mesh: &Mesh, frame: &Frame, view: &Viewpoint) -> DepthView {
     let camera = frame.camera(view);
     let screen: Vec<Vec3> = mesh.positions.iter().map(|&p| camera.project(p)).collect();
-    let zbuffer = rasterize(&screen, &mesh.faces, camera.width, camera.height);
+    // Views already run in parallel: each one rasterizes on its own thread.
+    let zbuffer = rasterize_serial(&screen, &mesh.faces, camera.width, camera.height);
     DepthView {
         camera,
         zbuffer,

@@ -1,2 +1,5 @@
 pub mod info;
 pub mod repair;
+pub mod saliency;
+pub mod train;
+pub mod views;

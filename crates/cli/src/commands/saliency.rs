@@ -1,0 +1,173 @@
+//! `tactile saliency MESH --model M [-o out.ply|out.csv|out.json]`: per-vertex tactile saliency
+//! (paper sections 4.3 and 5) with a confidence per vertex.
+
+use crate::colormap::jet;
+use crate::errors::bad_input;
+use crate::fsutil::write_atomic;
+use crate::input::{Input, UnitsArg, load_mesh};
+use crate::model_arg::{compute_saliency, load_model};
+use crate::ui::Ui;
+use anyhow::Result;
+use clap::ValueEnum;
+use mesh::Attributes;
+use saliency::blend::BlendOptions;
+use saliency::rank::Mapping;
+use saliency::{InferOptions, VertexSaliency};
+use std::io::Write;
+use std::path::PathBuf;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum MappingArg {
+    /// Linear: least salient 0, most salient 1, gaps kept.
+    Minmax,
+    /// By rank: a uniform spread over [0, 1].
+    Rank,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The mesh (OBJ, STL, PLY or OFF).
+    pub mesh: PathBuf,
+    /// The model: grasp, press, touch (default profiles) or a .model.json file.
+    #[arg(long, value_name = "MODEL")]
+    pub model: String,
+    /// Output: .csv (x,y,z,saliency,confidence in the input's units), .ply (millimetres, with
+    /// saliency and confidence properties and jet colours) or .json. CSV on stdout without -o.
+    #[arg(short, long, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// One-ring blending passes (paper section 5).
+    #[arg(long, default_value_t = 2)]
+    pub blend_iterations: u32,
+    /// Weight of the neighbours' mean in each blending pass, in [0, 1].
+    #[arg(long, default_value_t = 0.5)]
+    pub blend_weight: f32,
+    /// How values are mapped to [0, 1] (both keep the order).
+    #[arg(long, value_enum, default_value_t = MappingArg::Minmax)]
+    pub mapping: MappingArg,
+    #[command(flatten)]
+    pub units: UnitsArg,
+}
+
+enum Kind {
+    Csv,
+    Ply,
+    Json,
+}
+
+pub fn run(args: Args, ui: &Ui) -> Result<()> {
+    let kind = match &args.output {
+        None => Kind::Csv,
+        Some(p) => match p
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(|e| e.to_ascii_lowercase())
+            .as_deref()
+        {
+            Some("csv") => Kind::Csv,
+            Some("ply") => Kind::Ply,
+            Some("json") => Kind::Json,
+            _ => {
+                return Err(bad_input(format!(
+                    "{}: cannot tell the output format from the extension: use .csv, .ply or .json",
+                    p.display()
+                )));
+            }
+        },
+    };
+    if !(0.0..=1.0).contains(&args.blend_weight) {
+        return Err(bad_input(format!(
+            "--blend-weight {}: give a number in [0, 1]",
+            args.blend_weight
+        )));
+    }
+    let (model, model_path) = load_model(&args.model)?;
+    let input = load_mesh(&args.mesh, args.units.units, ui)?;
+    let options = InferOptions {
+        blend: BlendOptions {
+            iterations: args.blend_iterations,
+            neighbour_weight: args.blend_weight,
+        },
+        mapping: match args.mapping {
+            MappingArg::Minmax => Mapping::MinMax,
+            MappingArg::Rank => Mapping::Rank,
+        },
+        ..InferOptions::default()
+    };
+    let s = compute_saliency(&input, &model, &options, ui)?;
+    match (&args.output, kind) {
+        (None, _) => {
+            let stdout = std::io::stdout();
+            let mut w = std::io::BufWriter::new(stdout.lock());
+            write_csv(&mut w, &input, &s)?;
+            w.flush()?;
+        }
+        (Some(p), Kind::Csv) => write_atomic(p, |w| write_csv(w, &input, &s))?,
+        (Some(p), Kind::Ply) => {
+            let mut attrs = Attributes::default();
+            attrs.scalars.insert("saliency".into(), s.values.clone());
+            attrs
+                .scalars
+                .insert("confidence".into(), s.confidence.clone());
+            attrs.colors = Some(s.values.iter().map(|&v| jet(v)).collect());
+            write_atomic(p, |mut w| {
+                meshio::ply::write_ply(
+                    &mut w,
+                    &input.mesh,
+                    &attrs,
+                    meshio::ply::Encoding::BinaryLittleEndian,
+                )
+            })?
+        }
+        (Some(p), Kind::Json) => {
+            let doc = serde_json::json!({
+                "mesh": args.mesh.display().to_string(),
+                "mesh_sha256": input.sha256,
+                "vertices": input.mesh.positions.len(),
+                "model": model_path.display().to_string(),
+                "modality": model.modality,
+                "saliency": s.values,
+                "confidence": s.confidence,
+                "raw": s.raw,
+                "visible_views": s.visible_views,
+            });
+            write_atomic(p, |w| {
+                serde_json::to_writer(&mut *w, &doc).map_err(std::io::Error::other)?;
+                w.write_all(b"\n")
+            })?
+        }
+    }
+    let n = s.values.len().max(1) as f64;
+    let mean_conf = s.confidence.iter().map(|&c| c as f64).sum::<f64>() / n;
+    let unseen = s.visible_views.iter().filter(|&&v| v == 0).count();
+    ui.note(format!(
+        "{} saliency for {} vertices with {} ({} views); mean confidence {:.2}; {} vertices visible in no view",
+        model.modality,
+        s.values.len(),
+        model_path.display(),
+        model.views.directions.count(),
+        mean_conf,
+        unseen
+    ));
+    if let Some(p) = &args.output {
+        ui.note(format!("wrote {}", p.display()));
+    }
+    Ok(())
+}
+
+/// `x,y,z,saliency,confidence` per vertex, coordinates in the input's units.
+fn write_csv(w: &mut dyn Write, input: &Input, s: &VertexSaliency) -> std::io::Result<()> {
+    let inv = 1.0 / input.units.to_mm() as f64;
+    writeln!(w, "x,y,z,saliency,confidence")?;
+    for (i, p) in input.mesh.positions.iter().enumerate() {
+        writeln!(
+            w,
+            "{},{},{},{},{}",
+            (p.x as f64 * inv) as f32,
+            (p.y as f64 * inv) as f32,
+            (p.z as f64 * inv) as f32,
+            s.values[i],
+            s.confidence[i]
+        )?;
+    }
+    Ok(())
+}

@@ -1,0 +1,365 @@
+//! `tactile train RANKINGS -o MODEL`: learns a saliency model from pairwise comparisons (paper
+//! section 4), and writes the model with its loss curve (CSV and SVG, figure 8).
+
+use crate::errors::bad_input;
+use crate::fsutil::{OutputDir, write_atomic};
+use crate::input::{Input, UnitsArg, check_readable, load_mesh};
+use crate::ui::Ui;
+use anyhow::{Context, Result};
+use clap::ValueEnum;
+use saliency::loss::LossOptions;
+use saliency::patches::PatchOptions;
+use saliency::train::{build_pool, first_pass_pairs, train};
+use saliency::views::{ScaleMode, ViewOptions};
+use saliency::{Comparison, Optimizer, TrainOptions, TrainingSource, pack_model};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum OptimizerArg {
+    /// The paper's batch gradient descent (learning rate 1e-4 by default).
+    Paper,
+    /// Adam (learning rate 1e-3 by default).
+    Adam,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ScaleArg {
+    /// Each mesh scaled to fit the depth images (the paper).
+    Fit,
+    /// A fixed number of millimetres per pixel (--mm-per-pixel): size matters.
+    Physical,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The rankings file (JSON Lines; mesh paths are relative to it).
+    pub rankings: PathBuf,
+    /// Where to write the model (conventionally NAME.model.json).
+    #[arg(short, long, value_name = "MODEL")]
+    pub output: PathBuf,
+    /// Passes over all comparisons.
+    #[arg(long, default_value_t = 100)]
+    pub passes: u32,
+    /// Learning rate [default: 1e-4 for paper, 1e-3 for adam].
+    #[arg(long)]
+    pub lr: Option<f32>,
+    /// Patch pairs per batch (the paper uses 100 to 200).
+    #[arg(long, default_value_t = 150)]
+    pub batch: u32,
+    /// C_param of the loss, the weight of the data terms against the regulariser.
+    #[arg(long, default_value_t = 1000.0)]
+    pub c: f32,
+    /// Margin of the inequality loss max(0, margin - (yA - yB))^2.
+    #[arg(long, default_value_t = 1.0)]
+    pub margin: f32,
+    #[arg(long, value_enum, default_value_t = OptimizerArg::Paper)]
+    pub optimizer: OptimizerArg,
+    /// Seed of every random choice (initial weights, view pairs, batch order, rotations).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Patch pairs drawn per comparison per pass (pairs of views of its two vertices).
+    #[arg(long, default_value_t = 8)]
+    pub view_pairs: u32,
+    /// Randomly turned copies of the view set rendered per mesh, besides the standard one:
+    /// teaches shape rather than pose (use it when real meshes come in any orientation).
+    #[arg(long, default_value_t = 0)]
+    pub rotations: u32,
+    /// Depth image scale.
+    #[arg(long, value_enum, default_value_t = ScaleArg::Fit)]
+    pub scale: ScaleArg,
+    /// Millimetres per pixel for --scale physical.
+    #[arg(long, default_value_t = 1.0, value_name = "MM")]
+    pub mm_per_pixel: f32,
+    /// Depth image size in pixels (the minimum size in physical scale).
+    #[arg(long, default_value_t = 300, value_name = "PX")]
+    pub image_px: u32,
+    /// Patch window in pixels.
+    #[arg(long, default_value_t = 75, value_name = "PX")]
+    pub window_px: u32,
+    /// Patch subsampling stride in pixels (the patch is window/stride samples on a side).
+    #[arg(long, default_value_t = 5, value_name = "PX")]
+    pub stride_px: u32,
+    /// Hidden layer sizes, comma-separated (the input is the patch size, the output 1).
+    #[arg(long, default_value = "100,100,50,20", value_name = "N,N,..")]
+    pub hidden: String,
+    /// Where to write the loss per pass as CSV [default: next to the model, .loss.csv].
+    #[arg(long, value_name = "FILE")]
+    pub loss_csv: Option<PathBuf>,
+    /// Where to write the loss curve as SVG [default: next to the model, .loss.svg].
+    #[arg(long, value_name = "FILE")]
+    pub loss_svg: Option<PathBuf>,
+    /// Also write the patches and the first pass's patch pairs to DIR (for the PyTorch peer
+    /// comparison under bench/).
+    #[arg(long, value_name = "DIR")]
+    pub export_pool: Option<PathBuf>,
+    /// Write timings and counts of the run as JSON.
+    #[arg(long, value_name = "FILE")]
+    pub summary: Option<PathBuf>,
+    #[command(flatten)]
+    pub units: UnitsArg,
+}
+
+/// `model.model.json` -> `model.loss.csv`; `x.json` -> `x.loss.csv`; else appends.
+fn beside(model: &Path, suffix: &str) -> PathBuf {
+    let name = model
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "model".into());
+    let stem = name
+        .strip_suffix(".model.json")
+        .or_else(|| name.strip_suffix(".json"))
+        .unwrap_or(&name);
+    model.with_file_name(format!("{stem}{suffix}"))
+}
+
+fn options(a: &Args) -> Result<TrainOptions> {
+    let patch = PatchOptions {
+        window_px: a.window_px,
+        stride_px: a.stride_px,
+        ..PatchOptions::default()
+    };
+    let mut sizes = vec![patch.inputs()];
+    for part in a.hidden.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+        let n: usize = part.parse().map_err(|_| {
+            bad_input(format!(
+                "--hidden: `{part}` is not a layer size (give positive integers separated by commas)"
+            ))
+        })?;
+        sizes.push(n);
+    }
+    sizes.push(1);
+    let optimizer = match a.optimizer {
+        OptimizerArg::Paper => Optimizer::Paper,
+        OptimizerArg::Adam => Optimizer::adam(),
+    };
+    let scale = match a.scale {
+        ScaleArg::Fit => ScaleMode::default(),
+        ScaleArg::Physical => ScaleMode::physical(a.mm_per_pixel),
+    };
+    let o = TrainOptions {
+        sizes,
+        views: ViewOptions {
+            image_px: a.image_px,
+            scale,
+            ..ViewOptions::default()
+        },
+        patch,
+        loss: LossOptions {
+            c: a.c,
+            margin: a.margin,
+        },
+        optimizer,
+        learning_rate: a.lr.unwrap_or(optimizer.default_learning_rate()),
+        passes: a.passes,
+        batch: a.batch,
+        view_pairs: a.view_pairs,
+        rotations: a.rotations,
+        seed: a.seed,
+        ..TrainOptions::default()
+    };
+    o.validate().map_err(|e| bad_input(e.to_string()))?;
+    Ok(o)
+}
+
+pub fn run(args: Args, ui: &Ui) -> Result<()> {
+    let options = options(&args)?;
+    let loss_csv = args
+        .loss_csv
+        .clone()
+        .unwrap_or_else(|| beside(&args.output, ".loss.csv"));
+    let loss_svg = args
+        .loss_svg
+        .clone()
+        .unwrap_or_else(|| beside(&args.output, ".loss.svg"));
+    check_readable(&args.rankings)?;
+    let name = args.rankings.display().to_string();
+    let bytes = std::fs::read(&args.rankings)
+        .map_err(|e| bad_input(format!("{name}: cannot read: {e}")))?;
+    let rankings_sha = rankings::sha256_hex(&bytes);
+    let (lines, notes) =
+        rankings::read(&bytes[..]).map_err(|e| anyhow::Error::new(e).context(name.clone()))?;
+    if let Some(l) = notes.truncated_last_line {
+        ui.note(format!(
+            "{name}: line {l} is cut off (an interrupted write); skipped it"
+        ));
+    }
+    // Load every mesh once, quietly; report the units assumed in one line.
+    let base = args
+        .rankings
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_default();
+    let quiet = Ui::new(true);
+    let mut inputs: Vec<Input> = Vec::new();
+    let t0 = Instant::now();
+    let resolved = rankings::resolve(&lines, |mesh| {
+        let path = base.join(mesh);
+        let input = load_mesh(&path, args.units.units, &quiet).map_err(|e| format!("{e:#}"))?;
+        let facts = rankings::MeshFacts {
+            sha256: input.sha256.clone(),
+            vertex_count: input.mesh.positions.len(),
+        };
+        inputs.push(input);
+        Ok(facts)
+    })
+    .map_err(|e| anyhow::Error::new(e).context(name.clone()))?;
+    let guessed: Vec<&Input> = inputs.iter().filter(|i| i.units_guessed).collect();
+    if !guessed.is_empty() {
+        let mut by_unit: std::collections::BTreeMap<&str, usize> = Default::default();
+        for i in &guessed {
+            *by_unit.entry(i.units.name()).or_default() += 1;
+        }
+        let list: Vec<String> = by_unit.iter().map(|(u, n)| format!("{n} in {u}")).collect();
+        ui.note(format!(
+            "units guessed from size for {} meshes: {} (pass --units to set them)",
+            guessed.len(),
+            list.join(", ")
+        ));
+    }
+    let comparisons: Vec<Comparison> = resolved
+        .pairs
+        .iter()
+        .map(|p| Comparison {
+            mesh: p.mesh,
+            a: p.a,
+            b: p.b,
+            relation: p.relation,
+        })
+        .collect();
+    let meshes: Vec<mesh::Mesh> = inputs.into_iter().map(|i| i.mesh).collect();
+    let load_s = t0.elapsed().as_secs_f64();
+    ui.note(format!(
+        "{name}: {} `{}` comparisons over {} meshes",
+        comparisons.len(),
+        resolved.modality,
+        meshes.len()
+    ));
+
+    let bar = ui.progress();
+    let t1 = Instant::now();
+    let pool = build_pool(&meshes, &comparisons, &options, &bar)
+        .map_err(|e| anyhow::Error::new(e).context(name.clone()))?;
+    let pool_s = t1.elapsed().as_secs_f64();
+    if pool.occluded_vertices > 0 {
+        ui.note(format!(
+            "{} labelled vertices are visible in no view; they use their least-occluded views",
+            pool.occluded_vertices
+        ));
+    }
+    if let Some(dir) = &args.export_pool {
+        export_pool(dir, &pool, &comparisons, &options)?;
+        ui.note(format!("wrote the training set to {}", dir.display()));
+    }
+    let t2 = Instant::now();
+    let trained = train(&pool, &comparisons, &options, &bar)
+        .map_err(|e| anyhow::Error::new(e).context(name.clone()))?;
+    let train_s = t2.elapsed().as_secs_f64();
+    let source = TrainingSource {
+        modality: resolved.modality.clone(),
+        rankings_sha256: Some(rankings_sha),
+    };
+    let model = pack_model(meshes.len(), &options, &source, &trained);
+    write_atomic(&args.output, |w| model.write(w))?;
+    write_atomic(&loss_csv, |w| {
+        saliency::plot::write_loss_csv(w, &trained.loss_per_pass, &trained.error_per_pass)
+    })?;
+    let title = format!(
+        "{} model: loss per pass ({} optimizer, {} patch pairs per pass)",
+        resolved.modality,
+        options.optimizer.name(),
+        trained.patch_pairs_per_pass
+    );
+    write_atomic(&loss_svg, |w| {
+        saliency::plot::write_loss_svg(w, &title, &trained.loss_per_pass)
+    })?;
+    let steps = trained.patch_pairs_per_pass as f64 * options.passes as f64;
+    let last_loss = trained.loss_per_pass.last().copied().unwrap_or(f64::NAN);
+    let last_err = trained.error_per_pass.last().copied().unwrap_or(f64::NAN);
+    ui.note(format!(
+        "{} patches rendered in {pool_s:.1} s; trained {} passes of {} patch pairs in {train_s:.1} s ({:.0} pairs/s); final loss {last_loss:.4}, training pair error {:.1}%",
+        pool.len(),
+        options.passes,
+        trained.patch_pairs_per_pass,
+        steps / train_s.max(1e-9),
+        100.0 * last_err
+    ));
+    ui.note(format!(
+        "wrote {}, {} and {}",
+        args.output.display(),
+        loss_csv.display(),
+        loss_svg.display()
+    ));
+    if let Some(path) = &args.summary {
+        let s = serde_json::json!({
+            "comparisons": trained.comparisons_used,
+            "meshes": meshes.len(),
+            "patches": pool.len(),
+            "patch_pairs_per_pass": trained.patch_pairs_per_pass,
+            "passes": options.passes,
+            "batch": options.batch,
+            "optimizer": options.optimizer.name(),
+            "learning_rate": options.learning_rate,
+            "load_seconds": load_s,
+            "pool_seconds": pool_s,
+            "train_seconds": train_s,
+            "final_loss": last_loss,
+            "final_pair_error": last_err,
+        });
+        write_atomic(path, |w| {
+            serde_json::to_writer_pretty(&mut *w, &s).map_err(std::io::Error::other)?;
+            w.write_all(b"\n")
+        })?;
+    }
+    Ok(())
+}
+
+/// Writes the patch pool and the first pass's pairs for peers: `patches.f32` (little-endian
+/// f32, patches x inputs), `pairs.u32` (little-endian u32 triples: row of A, row of B, 1 for
+/// `more` and 0 for `same`) and `meta.json`.
+fn export_pool(
+    dir: &Path,
+    pool: &saliency::train::PatchPool,
+    comparisons: &[Comparison],
+    options: &TrainOptions,
+) -> Result<()> {
+    let pairs = first_pass_pairs(pool, comparisons, options);
+    let mut out = OutputDir::create(dir)?;
+    out.write("patches.f32", |w| {
+        let mut buf = Vec::with_capacity(pool.patches.len() * 4);
+        for x in &pool.patches {
+            buf.extend_from_slice(&x.to_le_bytes());
+        }
+        w.write_all(&buf)
+    })?;
+    out.write("pairs.u32", |w| {
+        let mut buf = Vec::with_capacity(pairs.len() * 12);
+        for p in &pairs {
+            buf.extend_from_slice(&p.a.to_le_bytes());
+            buf.extend_from_slice(&p.b.to_le_bytes());
+            let more = (p.relation == rankings::Relation::More) as u32;
+            buf.extend_from_slice(&more.to_le_bytes());
+        }
+        w.write_all(&buf)
+    })?;
+    let meta = serde_json::json!({
+        "inputs": pool.inputs,
+        "patches": pool.len(),
+        "pairs": pairs.len(),
+        "sizes": options.sizes,
+        "init_std": options.init_std,
+        "c": options.loss.c,
+        "margin": options.loss.margin,
+        "batch": options.batch,
+        "passes": options.passes,
+        "optimizer": options.optimizer.name(),
+        "learning_rate": options.learning_rate,
+        "seed": options.seed,
+    });
+    out.write("meta.json", |w| {
+        serde_json::to_writer_pretty(&mut *w, &meta).map_err(std::io::Error::other)?;
+        w.write_all(b"\n")
+    })?;
+    out.commit().context("cannot write the training set")?;
+    Ok(())
+}
