@@ -51,7 +51,8 @@ bench:
 
 # Peers timed against tactile on the same inputs (PyTorch training, Blender's paper-model add-on).
 bench-peers: build
-	@echo "no peer benchmarks yet"
+	$(CARGO) run --release --locked -q -p saliency --example synthetic_rankings -- $(OUT)/peer-train 20 500
+	python3 bench/torch_peer.py --tactile $(TACTILE) --data $(OUT)/peer-train --passes 5
 
 lint:
 	$(CARGO) fmt --all -- --check

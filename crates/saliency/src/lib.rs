@@ -84,6 +84,11 @@ pub enum SaliencyError {
         vertex: u32,
         vertex_count: usize,
     },
+    #[error("mesh {mesh}: {error}")]
+    InMesh {
+        mesh: u32,
+        error: Box<SaliencyError>,
+    },
     #[error(
         "training diverged (the loss became infinite or NaN) in pass {pass}: lower the learning rate (now {learning_rate})"
     )]

@@ -261,7 +261,10 @@ pub fn build_pool(
         ..PatchPool::default()
     };
     for (mi, r) in per_mesh.into_iter().enumerate() {
-        let (patches, counts, occluded) = r?;
+        let (patches, counts, occluded) = r.map_err(|e| SaliencyError::InMesh {
+            mesh: mi as u32,
+            error: Box::new(e),
+        })?;
         let mut row = pool.len() as u32;
         for (&v, &c) in needed[mi].iter().zip(&counts) {
             pool.ranges.insert((mi as u32, v), (row, c));

@@ -238,8 +238,13 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
 
     let bar = ui.progress();
     let t1 = Instant::now();
-    let pool = build_pool(&meshes, &comparisons, &options, &bar)
-        .map_err(|e| anyhow::Error::new(e).context(name.clone()))?;
+    let pool = build_pool(&meshes, &comparisons, &options, &bar).map_err(|e| match e {
+        saliency::SaliencyError::InMesh { mesh, error } => {
+            let path = base.join(&resolved.meshes[mesh as usize]);
+            anyhow::Error::new(*error).context(path.display().to_string())
+        }
+        e => anyhow::Error::new(e).context(name.clone()),
+    })?;
     let pool_s = t1.elapsed().as_secs_f64();
     if pool.occluded_vertices > 0 {
         ui.note(format!(
