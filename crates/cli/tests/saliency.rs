@@ -2,7 +2,7 @@
 //! outputs read back, reproducibility, `--model` profile resolution, and exit code 2 with a
 //! message naming the problem for every kind of bad input.
 
-use rankings::{Comparison, Relation, sha256_hex, write_line};
+use rankings::{Comparison, sha256_hex, write_line};
 use saliency::synthetic::{comparisons, handle_box};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

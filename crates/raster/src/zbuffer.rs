@@ -95,7 +95,7 @@ pub fn rasterize_into(z: &mut ZBuffer, screen: &[Vec3], faces: &[[u32; 3]]) {
             .floor()
             .max(0.0) as usize;
         let hi = ys.iter().cloned().fold(f32::NEG_INFINITY, f32::max).ceil();
-        if !(hi >= 0.0) || lo >= h {
+        if hi.is_nan() || hi < 0.0 || lo >= h {
             continue;
         }
         let hi = (hi as usize).min(h - 1);
@@ -192,7 +192,7 @@ fn draw(
         return;
     }
     let mut area = edge(a.truncate(), b.truncate(), c.truncate());
-    if !(area.abs() > 0.0) || !area.is_finite() {
+    if area == 0.0 || !area.is_finite() {
         return;
     }
     if area < 0.0 {

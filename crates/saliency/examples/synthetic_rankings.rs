@@ -5,7 +5,7 @@
 //! `cargo run --release -p saliency --example synthetic_rankings -- DIR [MESHES] [PER_MESH]`
 //! (defaults 20 meshes, 500 comparisons each; meshes in random poses).
 
-use rankings::{Comparison, Relation, sha256_hex, write_line};
+use rankings::{Comparison, sha256_hex, write_line};
 use saliency::synthetic::{comparisons, handle_box};
 use std::io::Write;
 use std::path::PathBuf;

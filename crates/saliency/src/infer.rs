@@ -149,6 +149,9 @@ pub fn vertex_saliency(
     })
 }
 
+/// One view's distinct centres, and (sample, local centre) for each of its samples.
+type ViewCentres = (Vec<Centre>, Vec<(u32, u32)>);
+
 /// The distinct patch centres of all samples, and for each sample the index of its centre.
 /// Covered pixels are shared; a sample whose centre pixel is background gets its own centre at
 /// its vertex's depth.
@@ -159,7 +162,7 @@ pub fn unique_centres(views: &[DepthView], vv: &VertexViews) -> (Vec<Centre>, Ve
             by_view[vv.samples[si as usize].view as usize].push((si, v as u32));
         }
     }
-    let per_view: Vec<(Vec<Centre>, Vec<(u32, u32)>)> = by_view
+    let per_view: Vec<ViewCentres> = by_view
         .par_iter()
         .enumerate()
         .map(|(k, list)| {
@@ -307,4 +310,127 @@ pub fn view_images(
 /// The direction a view looks from, for naming views in outputs.
 pub fn describe_direction(d: Vec3) -> String {
     format!("{:+.3} {:+.3} {:+.3}", d.x, d.y, d.z)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::network::DEFAULT_SIZES;
+    use crate::patches::PatchOptions;
+    use crate::synthetic::handle_box;
+    use crate::views::ViewOptions;
+    use progress::Silent;
+
+    fn model(seed: u64) -> Model {
+        let net = Network::init(&DEFAULT_SIZES, 0.3, seed);
+        Model::new(
+            "grasp",
+            &net,
+            &ViewOptions::default(),
+            &PatchOptions::default(),
+            None,
+        )
+    }
+
+    /// Shared pixels give the same value as cutting and running every vertex's patches one by
+    /// one, so the deduplication changes nothing.
+    #[test]
+    fn shared_patches_match_one_vertex_at_a_time() {
+        let t = handle_box(4, true);
+        let m = model(2);
+        let opts = InferOptions {
+            blend: BlendOptions {
+                iterations: 0,
+                ..BlendOptions::default()
+            },
+            ..InferOptions::default()
+        };
+        let r = vertex_saliency(&t.mesh, &m, &opts, &Silent).unwrap();
+        let net = m.network();
+        let frame = Frame::new(&t.mesh, &m.views).unwrap();
+        let views = render_views(
+            &t.mesh,
+            &frame,
+            &viewpoints(&m.views.directions, Quat::IDENTITY),
+        );
+        let all: Vec<u32> = (0..t.mesh.positions.len() as u32).collect();
+        let vv = vertex_views(&t.mesh, &views, &all, &m.views);
+        let sampler = Sampler::new(&m.patch, frame.depth_unit_mm);
+        let mut ws = Workspace::new();
+        let mut x = vec![0.0f32; 225];
+        let mut checked = 0;
+        for v in (0..t.mesh.positions.len()).step_by(7) {
+            let samples = vv.of(v);
+            let mut sum = 0.0f64;
+            for s in samples {
+                let view = &views[s.view as usize];
+                let zr = Sampler::center_depth(view, s.x as u32, s.y as u32, view.screen[v].z);
+                sampler.extract(view, s.x as u32, s.y as u32, zr, &mut x);
+                forward(&net, &x, 1, &mut ws);
+                sum += ws.outputs()[0] as f64;
+            }
+            let mean = (sum / samples.len() as f64) as f32;
+            assert!(
+                (mean - r.raw[v]).abs() < 1e-5,
+                "vertex {v}: {mean} vs {}",
+                r.raw[v]
+            );
+            assert_eq!(r.visible_views[v] as usize, vv.visible_count(v));
+            checked += 1;
+        }
+        assert!(checked > 100);
+        // Mapped values span [0, 1]; confidence stays in [0, 1].
+        let lo = r.values.iter().copied().fold(1.0, f32::min);
+        let hi = r.values.iter().copied().fold(0.0, f32::max);
+        assert_eq!((lo, hi), (0.0, 1.0));
+        assert!(r.confidence.iter().all(|c| (0.0..=1.0).contains(c)));
+    }
+
+    #[test]
+    fn confidence_drops_where_views_disagree_or_few_views_see() {
+        let t = handle_box(5, false);
+        let r = vertex_saliency(&t.mesh, &model(3), &InferOptions::default(), &Silent).unwrap();
+        let seen_by_many: Vec<f32> = (0..r.values.len())
+            .filter(|&v| r.visible_views[v] >= 3)
+            .map(|v| r.confidence[v])
+            .collect();
+        let hidden: Vec<f32> = (0..r.values.len())
+            .filter(|&v| r.visible_views[v] == 0)
+            .map(|v| r.confidence[v])
+            .collect();
+        assert!(
+            !hidden.is_empty(),
+            "the handle sinks into the box: some vertices are hidden"
+        );
+        let mean = |v: &[f32]| v.iter().sum::<f32>() / v.len() as f32;
+        assert!(hidden.iter().all(|&c| c <= 0.25 + 1e-6));
+        assert!(mean(&seen_by_many) > mean(&hidden));
+    }
+
+    #[test]
+    fn the_same_mesh_and_model_give_the_same_values_on_any_thread_count() {
+        let t = handle_box(6, true);
+        let m = model(4);
+        let a = vertex_saliency(&t.mesh, &m, &InferOptions::default(), &Silent).unwrap();
+        let one = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        let b = one
+            .install(|| vertex_saliency(&t.mesh, &m, &InferOptions::default(), &Silent).unwrap());
+        assert_eq!(a, b);
+    }
+
+    #[test]
+    fn per_pixel_images_cover_the_mesh() {
+        let t = handle_box(1, false);
+        let imgs = view_images(&t.mesh, &model(1), &Silent).unwrap();
+        assert_eq!(imgs.len(), 14);
+        for img in &imgs {
+            let covered = img.depth_mm.iter().filter(|d| d.is_finite()).count();
+            let valued = img.saliency.iter().filter(|s| s.is_finite()).count();
+            assert_eq!(covered, valued);
+            assert!(covered > 1000);
+        }
+    }
 }

@@ -28,7 +28,7 @@ pub fn map_to_unit(values: &[f32], mapping: Mapping) -> Vec<f32> {
             let lo = values.iter().copied().fold(f32::INFINITY, f32::min);
             let hi = values.iter().copied().fold(f32::NEG_INFINITY, f32::max);
             let span = (hi - lo) as f64;
-            if !(span > 0.0) {
+            if span.is_nan() || span <= 0.0 {
                 return vec![0.0; values.len()];
             }
             values

@@ -245,7 +245,7 @@ pub fn build_pool(
         n.dedup();
     }
     progress.start("render views", meshes.len() as u64);
-    let per_mesh: Vec<Result<(Vec<f32>, Vec<u32>, usize), SaliencyError>> = meshes
+    let per_mesh: Vec<Result<MeshPatches, SaliencyError>> = meshes
         .par_iter()
         .enumerate()
         .map(|(mi, mesh)| {
@@ -276,14 +276,17 @@ pub fn build_pool(
     Ok(pool)
 }
 
-/// The patches of `vertices` (sorted) of one mesh over every view set: the patch values, the
-/// patch count per vertex, and how many vertices no view sees.
+/// One mesh's share of the pool: the patch values, the patch count per vertex, and how many
+/// vertices no view sees.
+type MeshPatches = (Vec<f32>, Vec<u32>, usize);
+
+/// The patches of `vertices` (sorted) of one mesh over every view set.
 fn mesh_patches(
     mesh: &Mesh,
     mesh_index: u64,
     vertices: &[u32],
     options: &TrainOptions,
-) -> Result<(Vec<f32>, Vec<u32>, usize), SaliencyError> {
+) -> Result<MeshPatches, SaliencyError> {
     if vertices.is_empty() {
         return Ok((Vec::new(), Vec::new(), 0));
     }
@@ -291,7 +294,7 @@ fn mesh_patches(
     let sampler = Sampler::new(&options.patch, frame.depth_unit_mm);
     let inputs = sampler.inputs();
     let mut rng = ChaCha8Rng::seed_from_u64(
-        options.seed ^ 0x5EED_0F_F1E5 ^ mesh_index.wrapping_mul(0x9E37_79B9_7F4A_7C15),
+        options.seed ^ 0x005E_ED0F_F1E5 ^ mesh_index.wrapping_mul(0x9E37_79B9_7F4A_7C15),
     );
     let mut rotations = vec![Quat::IDENTITY];
     for _ in 0..options.rotations {
