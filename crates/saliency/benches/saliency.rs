@@ -13,10 +13,10 @@ use mesh::Mesh;
 use progress::Silent;
 use rayon::prelude::*;
 use saliency::depth::render_views;
-use saliency::infer::{Centre, evaluate, unique_centres};
+use saliency::infer::{Centre, evaluate, grids, unique_centres};
 use saliency::matmul;
 use saliency::network::{DEFAULT_SIZES, Network};
-use saliency::patches::Sampler;
+use saliency::patches::{Grid, Sampler};
 use saliency::synthetic::{bumpy_sphere, comparisons, handle_box};
 use saliency::train::{PatchPool, build_pool, train};
 use saliency::views::{Frame, viewpoints};
@@ -52,7 +52,7 @@ fn model() -> &'static Model {
 
 /// The views, samplers and distinct patch centres of the big mesh.
 struct Prepared {
-    views: Vec<saliency::depth::DepthView>,
+    grids: Vec<Grid>,
     centres: Vec<Centre>,
     sampler: Sampler,
 }
@@ -67,10 +67,11 @@ fn prepared() -> &'static Prepared {
         let all: Vec<u32> = (0..m.positions.len() as u32).collect();
         let vv = vertex_views(m, &views, &all, &md.views);
         let (centres, _) = unique_centres(&views, &vv);
+        let sampler = Sampler::new(&md.patch, frame.depth_unit_mm);
         Prepared {
-            views,
+            grids: grids(&sampler, &views),
             centres,
-            sampler: Sampler::new(&md.patch, frame.depth_unit_mm),
+            sampler,
         }
     })
 }
@@ -100,7 +101,7 @@ fn network_100k_patches_extract_and_forward(b: divan::Bencher) {
     let net = model().network();
     let flops = p.centres.len() as u64 * net.forward_flops();
     b.counter(ItemsCount::new(flops))
-        .bench(|| evaluate(&net, &p.views, &p.centres, &p.sampler, &Silent));
+        .bench(|| evaluate(&net, &p.grids, &p.centres, &p.sampler, &Silent));
 }
 
 /// The network's matrix products alone on the same patch count and chunking, both cores: the
@@ -211,7 +212,7 @@ fn summary() {
         vertex_saliency(m, md, &InferOptions::default(), &Silent).unwrap();
     });
     let network = median_secs(5, || {
-        evaluate(&net, &p.views, &p.centres, &p.sampler, &Silent);
+        evaluate(&net, &p.grids, &p.centres, &p.sampler, &Silent);
     });
     let gemm = median_secs(5, || {
         gemm_only(&net, patches);

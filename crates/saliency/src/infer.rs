@@ -22,7 +22,7 @@ use crate::blend::{BlendOptions, blend_one_ring};
 use crate::depth::{DepthView, render_views};
 use crate::model::Model;
 use crate::network::{Network, Workspace, forward};
-use crate::patches::Sampler;
+use crate::patches::{Grid, Sampler};
 use crate::rank::{Mapping, map_to_unit};
 use crate::views::{Frame, Viewpoint, viewpoints};
 use crate::visibility::{VertexViews, vertex_views};
@@ -93,7 +93,8 @@ pub fn vertex_saliency(
     let vv = vertex_views(mesh, &views, &all, &model.views);
     let (centres, sample_patch) = unique_centres(&views, &vv);
     let sampler = Sampler::new(&model.patch, frame.depth_unit_mm);
-    let outputs = evaluate(&net, &views, &centres, &sampler, progress);
+    let grids = grids(&sampler, &views);
+    let outputs = evaluate(&net, &grids, &centres, &sampler, progress);
     let n = mesh.positions.len();
     let mut raw = vec![f32::NAN; n];
     let mut confidence = vec![0.0f32; n];
@@ -211,10 +212,15 @@ pub fn unique_centres(views: &[DepthView], vv: &VertexViews) -> (Vec<Centre>, Ve
     (all, sample_patch)
 }
 
+/// Every view's patch grid, in parallel.
+pub fn grids(sampler: &Sampler, views: &[DepthView]) -> Vec<Grid> {
+    views.par_iter().map(|v| sampler.grid(v)).collect()
+}
+
 /// Runs the network on every centre's patch, in chunks of [`CHUNK`] over the cores.
 pub fn evaluate(
     net: &Network<f32>,
-    views: &[DepthView],
+    grids: &[Grid],
     centres: &[Centre],
     sampler: &Sampler,
     progress: &dyn Progress,
@@ -230,7 +236,7 @@ pub fn evaluate(
                 buf.resize(cs.len() * inputs, 0.0);
                 for (c, row) in cs.iter().zip(buf.chunks_exact_mut(inputs)) {
                     sampler.extract(
-                        &views[c.view as usize],
+                        &grids[c.view as usize],
                         c.x as u32,
                         c.y as u32,
                         c.z_ref,
@@ -287,7 +293,7 @@ pub fn view_images(
         }
     }
     let sampler = Sampler::new(&model.patch, frame.depth_unit_mm);
-    let outputs = evaluate(&net, &views, &centres, &sampler, progress);
+    let outputs = evaluate(&net, &grids(&sampler, &views), &centres, &sampler, progress);
     let mut images: Vec<ViewImage> = views
         .iter()
         .zip(&vp)
@@ -365,7 +371,7 @@ mod tests {
             for s in samples {
                 let view = &views[s.view as usize];
                 let zr = Sampler::center_depth(view, s.x as u32, s.y as u32, view.screen[v].z);
-                sampler.extract(view, s.x as u32, s.y as u32, zr, &mut x);
+                sampler.extract_direct(view, s.x as u32, s.y as u32, zr, &mut x);
                 forward(&net, &x, 1, &mut ws);
                 sum += ws.outputs()[0] as f64;
             }

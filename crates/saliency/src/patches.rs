@@ -86,12 +86,31 @@ impl PatchOptions {
     }
 }
 
-/// Extracts patches from one view with fixed settings.
+/// Extracts patches with fixed settings.
+///
+/// Patches are cut from a [`Grid`]: the view's depth image rearranged into `stride x stride`
+/// subsampled copies (one per pixel residue), each padded by a patch width of background on
+/// every side. A patch row is then `side` contiguous values of one copy, with no bounds checks;
+/// the values are bit-identical to sampling the image directly ([`Sampler::extract_direct`]).
 #[derive(Clone, Debug)]
 pub struct Sampler {
     offsets: Vec<i32>,
+    stride: i32,
     background: f32,
     inv_unit: f32,
+}
+
+/// One view's depth image, rearranged for fast patch extraction (see [`Sampler`]).
+#[derive(Clone, Debug)]
+pub struct Grid {
+    /// Samples per subsampled copy, across and down (including the padding).
+    gw: usize,
+    gh: usize,
+    /// Padding in samples on each side.
+    pad: i32,
+    stride: i32,
+    /// `stride * stride` copies, residue (ry, rx) at index ry * stride + rx, each gh x gw.
+    values: Vec<f32>,
 }
 
 impl Sampler {
@@ -99,6 +118,7 @@ impl Sampler {
     pub fn new(options: &PatchOptions, depth_unit_mm: f32) -> Sampler {
         Sampler {
             offsets: options.offsets(),
+            stride: options.stride_px.max(1) as i32,
             background: options.background,
             inv_unit: 1.0 / depth_unit_mm,
         }
@@ -117,9 +137,70 @@ impl Sampler {
         if d.is_finite() { d } else { vertex_depth }
     }
 
-    /// Writes the patch centred at pixel (x, y) with reference depth `z_ref` (mm) into `out`
-    /// (row-major, `inputs()` values).
-    pub fn extract(&self, view: &DepthView, x: u32, y: u32, z_ref: f32, out: &mut [f32]) {
+    /// Rearranges a view's depth image for [`Sampler::extract`].
+    pub fn grid(&self, view: &DepthView) -> Grid {
+        let z = &view.zbuffer;
+        let (w, h) = (z.width as i32, z.height as i32);
+        let s = self.stride;
+        // Enough padding that every sample of a patch centred in the image is in the grid.
+        let reach = self.offsets.iter().map(|o| o.abs()).max().unwrap_or(0);
+        let pad = reach / s + 2;
+        let gw = (w / s + 1 + 2 * pad) as usize;
+        let gh = (h / s + 1 + 2 * pad) as usize;
+        let mut values = vec![f32::INFINITY; (s * s) as usize * gw * gh];
+        for ry in 0..s {
+            for rx in 0..s {
+                let copy = &mut values[((ry * s + rx) as usize) * gw * gh..][..gw * gh];
+                for gy in 0..gh as i32 {
+                    let py = ry + (gy - pad) * s;
+                    if py < 0 || py >= h {
+                        continue;
+                    }
+                    let line = &z.depth[(py * w) as usize..((py + 1) * w) as usize];
+                    let row = &mut copy[gy as usize * gw..(gy as usize + 1) * gw];
+                    for (gx, v) in row.iter_mut().enumerate() {
+                        let px = rx + (gx as i32 - pad) * s;
+                        if px >= 0 && px < w {
+                            *v = line[px as usize];
+                        }
+                    }
+                }
+            }
+        }
+        Grid {
+            gw,
+            gh,
+            pad,
+            stride: s,
+            values,
+        }
+    }
+
+    /// Writes the patch centred at pixel (x, y) of the grid's view with reference depth `z_ref`
+    /// (mm) into `out` (row-major, `inputs()` values).
+    #[inline]
+    pub fn extract(&self, grid: &Grid, x: u32, y: u32, z_ref: f32, out: &mut [f32]) {
+        let s = grid.stride;
+        let side = self.offsets.len();
+        let (bg, inv) = (self.background, self.inv_unit);
+        let (fx, fy) = (x as i32 + self.offsets[0], y as i32 + self.offsets[0]);
+        let (rx, ry) = (fx.rem_euclid(s), fy.rem_euclid(s));
+        let gx = ((fx - rx) / s + grid.pad) as usize;
+        let gy = ((fy - ry) / s + grid.pad) as usize;
+        let copy =
+            &grid.values[((ry * s + rx) as usize) * grid.gw * grid.gh..][..grid.gw * grid.gh];
+        for (r, row) in out[..side * side].chunks_exact_mut(side).enumerate() {
+            let src = &copy[(gy + r) * grid.gw + gx..][..side];
+            for (o, &d) in row.iter_mut().zip(src) {
+                // Background holds +infinity, which the clamp turns into `bg`.
+                *o = ((d - z_ref) * inv).clamp(-bg, bg);
+            }
+        }
+    }
+
+    /// The same patch sampled straight from the depth image (the reference for
+    /// [`Sampler::extract`]).
+    pub fn extract_direct(&self, view: &DepthView, x: u32, y: u32, z_ref: f32, out: &mut [f32]) {
         let z = &view.zbuffer;
         let (w, h) = (z.width as i32, z.height as i32);
         let side = self.offsets.len();
@@ -137,7 +218,6 @@ impl Sampler {
                 *o = if px < 0 || px >= w {
                     bg
                 } else {
-                    // Background pixels hold +infinity, which the clamp turns into `bg`.
                     ((line[px as usize] - z_ref) * inv).clamp(-bg, bg)
                 };
             }
@@ -181,14 +261,14 @@ mod tests {
         let v = &views[4];
         let mut out = vec![0.0; 225];
         let zr = Sampler::center_depth(v, 150, 150, 0.0);
-        s.extract(v, 150, 150, zr, &mut out);
+        s.extract_direct(v, 150, 150, zr, &mut out);
         // The face spans 20 mm / (2 * 17.3 mm / 0.9 / 300 px) = 156 px: the whole 71-pixel
         // window lies on the flat face.
         assert!(out.iter().all(|&x| x.abs() < 1e-6), "{out:?}");
         // Centred on the face's left edge, the left half is background.
         let left = (150.0 - 10.0 / v.mm_per_pixel()).round() as u32 + 1;
         let zr = Sampler::center_depth(v, left, 150, 0.0);
-        s.extract(v, left, 150, zr, &mut out);
+        s.extract_direct(v, left, 150, zr, &mut out);
         for r in 0..15 {
             assert_eq!(out[r * 15], 2.0);
             assert!(out[r * 15 + 14].abs() < 1e-6);
@@ -196,9 +276,53 @@ mod tests {
         // A corner view: depths grow away from the nearest corner, in radius units.
         let v = &views[6];
         let zr = Sampler::center_depth(v, 150, 150, 0.0);
-        s.extract(v, 150, 150, zr, &mut out);
+        s.extract_direct(v, 150, 150, zr, &mut out);
         assert!(out[7 * 15 + 7].abs() < 0.05);
         assert!(out.iter().all(|&x| x >= -0.05));
         assert!(out[0] > 0.1);
+    }
+
+    #[test]
+    fn grid_patches_equal_direct_sampling_everywhere() {
+        let m = crate::synthetic::handle_box(2, true).mesh;
+        for p in [
+            PatchOptions::default(),
+            PatchOptions {
+                window_px: 9,
+                stride_px: 3,
+                background: 1.5,
+            },
+            PatchOptions {
+                window_px: 7,
+                stride_px: 1,
+                background: 2.0,
+            },
+            PatchOptions {
+                window_px: 80,
+                stride_px: 8,
+                background: 2.0,
+            },
+        ] {
+            let o = ViewOptions {
+                image_px: 64,
+                ..ViewOptions::default()
+            };
+            let frame = Frame::new(&m, &o).unwrap();
+            let views = render_views(&m, &frame, &viewpoints(&o.directions, Quat::IDENTITY));
+            let s = Sampler::new(&p, frame.depth_unit_mm);
+            let n = s.inputs();
+            let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
+            for v in views.iter().take(3) {
+                let g = s.grid(v);
+                for y in 0..64 {
+                    for x in 0..64 {
+                        let zr = Sampler::center_depth(v, x, y, 0.0);
+                        s.extract(&g, x, y, zr, &mut a);
+                        s.extract_direct(v, x, y, zr, &mut b);
+                        assert_eq!(a, b, "{p:?} at ({x}, {y})");
+                    }
+                }
+            }
+        }
     }
 }

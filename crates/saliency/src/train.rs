@@ -307,6 +307,7 @@ fn mesh_patches(
         let vp = viewpoints(&options.views.directions, q);
         let views = render_views(mesh, &frame, &vp);
         let vv = vertex_views(mesh, &views, vertices, &options.views);
+        let grids: Vec<_> = views.iter().map(|v| sampler.grid(v)).collect();
         for (i, &v) in vertices.iter().enumerate() {
             let samples = vv.of(i);
             if samples.iter().any(|s| !s.occluded) {
@@ -319,7 +320,13 @@ fn mesh_patches(
                     Sampler::center_depth(view, s.x as u32, s.y as u32, view.screen[v as usize].z);
                 let start = out.len();
                 out.resize(start + inputs, 0.0);
-                sampler.extract(view, s.x as u32, s.y as u32, zr, &mut out[start..]);
+                sampler.extract(
+                    &grids[s.view as usize],
+                    s.x as u32,
+                    s.y as u32,
+                    zr,
+                    &mut out[start..],
+                );
             }
         }
     }
