@@ -103,8 +103,11 @@ pub struct TrainOptions {
     /// view combinations; all of them when there are fewer.
     pub view_pairs: u32,
     /// Randomly turned copies of the view set rendered per mesh besides the standard one
-    /// (default 0). Each adds patches of the mesh in another pose, so the network cannot learn
-    /// the pose instead of the shape; worth it when real meshes come in any orientation.
+    /// (default 2; not in the paper). Each adds patches of the mesh in another pose, so the
+    /// network cannot learn the pose instead of the shape: trained on upright meshes, the
+    /// synthetic handle task's error on meshes in random poses falls from 16.6% with 0 to 2.1%
+    /// with 2 (`examples/rotation_augmentation.rs`). Training time per pass does not change
+    /// (`view_pairs` are drawn from all view sets); rendering and pool memory grow with it.
     pub rotations: u32,
     pub seed: u64,
 }
@@ -122,7 +125,7 @@ impl Default for TrainOptions {
             passes: 100,
             batch: 150,
             view_pairs: 8,
-            rotations: 0,
+            rotations: 2,
             seed: 1,
         }
     }

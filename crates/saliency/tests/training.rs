@@ -29,11 +29,11 @@ fn training_set(seeds: &[u64], per_mesh: usize) -> (Vec<Task>, Vec<Comparison>) 
 
 /// Held-out pairwise error: the share of (handle, body) vertex pairs of unseen meshes where
 /// the handle vertex does not come out more salient.
-fn held_out_error(model: &saliency::Model, seeds: &[u64]) -> f64 {
+fn held_out_error(model: &saliency::Model, seeds: &[u64], rotated: bool) -> f64 {
     let mut wrong = 0;
     let mut total = 0;
     for &s in seeds {
-        let t = handle_box(s, false);
+        let t = handle_box(s, rotated);
         let r = vertex_saliency(&t.mesh, model, &InferOptions::default(), &Silent).unwrap();
         for (a, b, rel) in comparisons(&t, 2000, 0.0, 77 + s) {
             assert_eq!(rel, Relation::More);
@@ -64,9 +64,10 @@ fn training_on_a_handle_task_ranks_held_out_handles_first() {
     };
     let (model, trained) = train_model(&meshes, &cmp, &options, &source, &Silent).unwrap();
     let secs = t0.elapsed().as_secs_f64();
-    let err = held_out_error(&model, &[100, 101]);
+    let err = held_out_error(&model, &[100, 101], false);
+    let err_rotated = held_out_error(&model, &[102, 103], true);
     eprintln!(
-        "trained {} passes of {} patch pairs in {secs:.2} s; loss {:.3} -> {:.3}; training error {:.3}; held-out error {err:.4}",
+        "rotated held-out error {err_rotated:.4}; trained {} passes of {} patch pairs in {secs:.2} s; loss {:.3} -> {:.3}; training error {:.3}; held-out error {err:.4}",
         options.passes,
         trained.patch_pairs_per_pass,
         trained.loss_per_pass[0],
@@ -75,6 +76,11 @@ fn training_on_a_handle_task_ranks_held_out_handles_first() {
     );
     assert!(trained.loss_per_pass.last() < trained.loss_per_pass.first());
     assert!(err < 0.05, "held-out pairwise error {err}");
+    // Trained on upright meshes only, the rotated view sets carry it to meshes in any pose.
+    assert!(
+        err_rotated < 0.05,
+        "held-out pairwise error on turned meshes {err_rotated}"
+    );
 }
 
 #[test]
@@ -93,7 +99,7 @@ fn the_papers_batch_gradient_descent_learns_the_task_too() {
         rankings_sha256: None,
     };
     let (model, trained) = train_model(&meshes, &cmp, &options, &source, &Silent).unwrap();
-    let err = held_out_error(&model, &[100, 101]);
+    let err = held_out_error(&model, &[100, 101], false);
     eprintln!(
         "paper optimizer: loss {:.1} -> {:.1}, held-out error {err:.4}",
         trained.loss_per_pass[0],

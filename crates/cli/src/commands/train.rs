@@ -62,8 +62,8 @@ pub struct Args {
     #[arg(long, default_value_t = 8)]
     pub view_pairs: u32,
     /// Randomly turned copies of the view set rendered per mesh, besides the standard one:
-    /// teaches shape rather than pose (use it when real meshes come in any orientation).
-    #[arg(long, default_value_t = 0)]
+    /// teaches shape rather than pose, as real meshes come in any orientation (0 = the paper).
+    #[arg(long, default_value_t = 2)]
     pub rotations: u32,
     /// Depth image scale.
     #[arg(long, value_enum, default_value_t = ScaleArg::Fit)]
