@@ -60,14 +60,12 @@ pub fn write_loss_svg(mut w: impl Write, title: &str, loss: &[f64]) -> io::Resul
         top + ph,
         left + pw
     )?;
-    // Y ticks.
-    for k in 0..=4 {
-        let t = ylo + (yhi - ylo) * k as f64 / 4.0;
-        let v = if log { 10f64.powf(t) } else { t };
-        let py = top + ph * (1.0 - k as f64 / 4.0);
+    // Y ticks: decades on a log scale, round steps (1, 2 or 5 times a power of ten) otherwise.
+    for (t, v) in y_ticks(ylo, yhi, log) {
+        let py = top + ph * (1.0 - (t - ylo) / (yhi - ylo));
         writeln!(
             w,
-            r##"<path d="M{},{py} H{}" stroke="#ddd"/><text x="{}" y="{}" text-anchor="end">{}</text>"##,
+            r##"<path d="M{},{py:.2} H{}" stroke="#ddd"/><text x="{}" y="{:.2}" text-anchor="end">{}</text>"##,
             left,
             left + pw,
             left - 6.0,
@@ -75,15 +73,23 @@ pub fn write_loss_svg(mut w: impl Write, title: &str, loss: &[f64]) -> io::Resul
             short(v)
         )?;
     }
-    // X ticks.
-    for k in 0..=4 {
-        let i = ((n - 1) as f64 * k as f64 / 4.0).round() as usize;
+    // X ticks: pass 1 and round multiples of a 1-2-5 step.
+    let raw = ((n - 1) as f64 / 5.0).max(1.0);
+    let mag = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| (m * mag) as usize)
+        .find(|s| *s as f64 >= raw)
+        .unwrap_or(1)
+        .max(1);
+    let mut passes = vec![1];
+    passes.extend((1..=n / step).map(|k| k * step).filter(|&p| p > 1 && p <= n));
+    for p in passes {
         writeln!(
             w,
-            r#"<text x="{}" y="{}" text-anchor="middle">{}</text>"#,
-            x(i),
-            top + ph + 18.0,
-            i + 1
+            r#"<text x="{:.2}" y="{}" text-anchor="middle">{p}</text>"#,
+            x(p - 1),
+            top + ph + 18.0
         )?;
     }
     writeln!(
@@ -118,13 +124,36 @@ pub fn write_loss_svg(mut w: impl Write, title: &str, loss: &[f64]) -> io::Resul
     writeln!(w, "</svg>")
 }
 
+/// Tick positions (in plotted units) and their values.
+fn y_ticks(lo: f64, hi: f64, log: bool) -> Vec<(f64, f64)> {
+    if log {
+        let (a, b) = (lo.ceil() as i32, hi.floor() as i32);
+        let mut t: Vec<(f64, f64)> = (a..=b).map(|e| (e as f64, 10f64.powi(e))).collect();
+        if t.len() < 2 {
+            t = vec![(lo, 10f64.powf(lo)), (hi, 10f64.powf(hi))];
+        }
+        return t;
+    }
+    let raw = (hi - lo) / 5.0;
+    let mag = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * mag)
+        .find(|s| *s >= raw)
+        .unwrap_or(10.0 * mag);
+    let first = (lo / step).ceil() as i64;
+    let last = (hi / step).floor() as i64;
+    (first..=last).map(|k| (k as f64 * step, k as f64 * step)).collect()
+}
+
 fn short(v: f64) -> String {
     if v == 0.0 {
         "0".into()
-    } else if v.abs() >= 1000.0 || v.abs() < 0.01 {
-        format!("{v:.2e}")
+    } else if v.abs() >= 1e5 || v.abs() < 0.01 {
+        format!("{v:.0e}")
     } else {
-        format!("{v:.3}")
+        let s = format!("{v:.2}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
     }
 }
 
