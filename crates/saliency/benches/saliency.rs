@@ -189,8 +189,25 @@ fn train_one_pass_patch_pairs(b: divan::Bencher, optimizer: &str) {
         .bench(|| train(pool, cmp, &o, &Silent).unwrap());
 }
 
-fn median_secs(reps: usize, mut f: impl FnMut()) -> f64 {
+/// This process's CPU time (user + system) in seconds, from /proc/self/stat (Linux; 0 elsewhere).
+fn cpu_secs() -> f64 {
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else {
+        return 0.0;
+    };
+    let Some(rest) = stat.rsplit(')').next() else {
+        return 0.0;
+    };
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    // After the command name: state is field 3, utime 14 and stime 15 (1-based, in clock ticks
+    // of 1/100 s on Linux).
+    let tick = |i: usize| f.get(i - 3).and_then(|x| x.parse::<f64>().ok()).unwrap_or(0.0);
+    (tick(14) + tick(15)) / 100.0
+}
+
+/// Median wall time of `reps` runs, and the mean CPU time per run.
+fn median_secs(reps: usize, mut f: impl FnMut()) -> (f64, f64) {
     f();
+    let c0 = cpu_secs();
     let mut t: Vec<f64> = (0..reps)
         .map(|_| {
             let s = Instant::now();
@@ -198,8 +215,9 @@ fn median_secs(reps: usize, mut f: impl FnMut()) -> f64 {
             s.elapsed().as_secs_f64()
         })
         .collect();
+    let cpu = (cpu_secs() - c0) / reps as f64;
     t.sort_by(f64::total_cmp);
-    t[reps / 2]
+    (t[reps / 2], cpu)
 }
 
 fn summary() {
@@ -208,18 +226,18 @@ fn summary() {
     let net = md.network();
     let patches = p.centres.len();
     let flops = patches as u64 * net.forward_flops();
-    let end_to_end = median_secs(5, || {
+    let (end_to_end, end_to_end_cpu) = median_secs(5, || {
         vertex_saliency(m, md, &InferOptions::default(), &Silent).unwrap();
     });
-    let network = median_secs(5, || {
+    let (network, network_cpu) = median_secs(5, || {
         evaluate(&net, &p.grids, &p.centres, &p.sampler, &Silent);
     });
-    let gemm = median_secs(5, || {
+    let (gemm, gemm_cpu) = median_secs(5, || {
         gemm_only(&net, patches);
     });
     let (cmp, pool, options) = train_pool();
     let pairs = saliency::train::first_pass_pairs(pool, cmp, options).len();
-    let train_s = median_secs(3, || {
+    let (train_s, train_cpu) = median_secs(3, || {
         train(pool, cmp, options, &Silent).unwrap();
     });
     let train_flops = pairs as u64 * 2 * (net.forward_flops() + net.backward_flops());
@@ -239,24 +257,42 @@ fn summary() {
         net.forward_flops(),
         flops as f64 / 1e9
     );
-    println!("  end to end: {:.3} s (goal < 1 s)", end_to_end);
+    let cores = rayon::current_num_threads() as f64;
+    let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
     println!(
-        "  network (patch extraction + forward): {:.3} s = {:.0}% of end to end, {:.1} GFLOP/s",
+        "  machine load average (1, 5, 15 min): {}; CPU time / {cores} cores is what an idle machine would take",
+        load.split_whitespace().take(3).collect::<Vec<_>>().join(" ")
+    );
+    println!(
+        "  end to end: {:.3} s wall, {:.3} s CPU (= {:.3} s on {cores} idle cores; goal < 1 s)",
+        end_to_end,
+        end_to_end_cpu,
+        end_to_end_cpu / cores
+    );
+    println!(
+        "  network (patch extraction + forward): {:.3} s wall ({:.0}% of end to end), {:.3} s CPU; {:.1} GFLOP/s wall, {:.1} GFLOP/s per CPU-second x {cores}",
         network,
         100.0 * network / end_to_end,
-        flops as f64 / network / 1e9
+        network_cpu,
+        flops as f64 / network / 1e9,
+        flops as f64 / network_cpu * cores / 1e9
     );
     println!(
-        "  the same GEMMs alone: {:.3} s, {:.1} GFLOP/s; network / GEMM-only = {:.2} (goal <= 2)",
+        "  the same GEMMs alone: {:.3} s wall, {:.3} s CPU; {:.1} GFLOP/s wall, {:.1} GFLOP/s per CPU-second x {cores}; network / GEMM-only = {:.2} wall, {:.2} CPU (goal <= 2)",
         gemm,
+        gemm_cpu,
         flops as f64 / gemm / 1e9,
-        network / gemm
+        flops as f64 / gemm_cpu * cores / 1e9,
+        network / gemm,
+        network_cpu / gemm_cpu
     );
     println!(
-        "  training: {} patch pairs in {:.3} s = {:.0} pairs/s (goal >= 50,000), {:.1} GFLOP/s",
+        "  training: {} patch pairs in {:.3} s wall, {:.3} s CPU: {:.0} pairs/s wall, {:.0} pairs/s on {cores} idle cores (goal >= 50,000); {:.1} GFLOP/s wall",
         pairs,
         train_s,
+        train_cpu,
         pairs as f64 / train_s,
+        pairs as f64 / train_cpu * cores,
         train_flops as f64 / train_s / 1e9
     );
 }

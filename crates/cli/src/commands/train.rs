@@ -10,7 +10,7 @@ use clap::ValueEnum;
 use saliency::loss::LossOptions;
 use saliency::patches::PatchOptions;
 use saliency::train::{build_pool, first_pass_pairs, train};
-use saliency::views::{ScaleMode, ViewOptions};
+use saliency::views::{Directions, ScaleMode, ViewOptions};
 use saliency::{Comparison, Optimizer, TrainOptions, TrainingSource, pack_model};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -65,6 +65,10 @@ pub struct Args {
     /// teaches shape rather than pose, as real meshes come in any orientation (0 = the paper).
     #[arg(long, default_value_t = 2)]
     pub rotations: u32,
+    /// The views: `cube14` (the 6 axis directions and the 8 cube corners) or a number of
+    /// directions spread evenly over the sphere.
+    #[arg(long, default_value = "cube14", value_name = "cube14|N")]
+    pub views: String,
     /// Depth image scale.
     #[arg(long, value_enum, default_value_t = ScaleArg::Fit)]
     pub scale: ScaleArg,
@@ -137,9 +141,21 @@ fn options(a: &Args) -> Result<TrainOptions> {
         ScaleArg::Fit => ScaleMode::default(),
         ScaleArg::Physical => ScaleMode::physical(a.mm_per_pixel),
     };
+    let directions = if a.views.eq_ignore_ascii_case("cube14") {
+        Directions::Cube14
+    } else {
+        let count: u32 = a.views.parse().map_err(|_| {
+            bad_input(format!(
+                "--views `{}`: give cube14 or a number of evenly spread directions",
+                a.views
+            ))
+        })?;
+        Directions::Spread { count }
+    };
     let o = TrainOptions {
         sizes,
         views: ViewOptions {
+            directions,
             image_px: a.image_px,
             scale,
             ..ViewOptions::default()
