@@ -200,7 +200,11 @@ fn cpu_secs() -> f64 {
     let f: Vec<&str> = rest.split_whitespace().collect();
     // After the command name: state is field 3, utime 14 and stime 15 (1-based, in clock ticks
     // of 1/100 s on Linux).
-    let tick = |i: usize| f.get(i - 3).and_then(|x| x.parse::<f64>().ok()).unwrap_or(0.0);
+    let tick = |i: usize| {
+        f.get(i - 3)
+            .and_then(|x| x.parse::<f64>().ok())
+            .unwrap_or(0.0)
+    };
     (tick(14) + tick(15)) / 100.0
 }
 
@@ -261,7 +265,10 @@ fn summary() {
     let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
     println!(
         "  machine load average (1, 5, 15 min): {}; CPU time / {cores} cores is what an idle machine would take",
-        load.split_whitespace().take(3).collect::<Vec<_>>().join(" ")
+        load.split_whitespace()
+            .take(3)
+            .collect::<Vec<_>>()
+            .join(" ")
     );
     println!(
         "  end to end: {:.3} s wall, {:.3} s CPU (= {:.3} s on {cores} idle cores; goal < 1 s)",

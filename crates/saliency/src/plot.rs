@@ -83,7 +83,11 @@ pub fn write_loss_svg(mut w: impl Write, title: &str, loss: &[f64]) -> io::Resul
         .unwrap_or(1)
         .max(1);
     let mut passes = vec![1];
-    passes.extend((1..=n / step).map(|k| k * step).filter(|&p| p > 1 && p <= n));
+    passes.extend(
+        (1..=n / step)
+            .map(|k| k * step)
+            .filter(|&p| p > 1 && p <= n),
+    );
     for p in passes {
         writeln!(
             w,
@@ -143,7 +147,9 @@ fn y_ticks(lo: f64, hi: f64, log: bool) -> Vec<(f64, f64)> {
         .unwrap_or(10.0 * mag);
     let first = (lo / step).ceil() as i64;
     let last = (hi / step).floor() as i64;
-    (first..=last).map(|k| (k as f64 * step, k as f64 * step)).collect()
+    (first..=last)
+        .map(|k| (k as f64 * step, k as f64 * step))
+        .collect()
 }
 
 fn short(v: f64) -> String {
