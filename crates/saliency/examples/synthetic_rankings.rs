@@ -40,11 +40,7 @@ fn main() -> std::io::Result<()> {
                 modality: "grasp".into(),
                 a,
                 b,
-                relation: if relation == Relation::More {
-                    Relation::More
-                } else {
-                    Relation::Same
-                },
+                relation,
                 worker: None,
                 source: Some("simulated".into()),
             };

@@ -26,7 +26,7 @@ use crate::patches::{Grid, Sampler};
 use crate::rank::{Mapping, map_to_unit};
 use crate::views::{Frame, Viewpoint, viewpoints};
 use crate::visibility::{VertexViews, vertex_views};
-use glam::{Quat, Vec3};
+use glam::Quat;
 use mesh::Mesh;
 use progress::Progress;
 use raster::NO_FACE;
@@ -311,11 +311,6 @@ pub fn view_images(
         img.saliency[i] = y;
     }
     Ok(images)
-}
-
-/// The direction a view looks from, for naming views in outputs.
-pub fn describe_direction(d: Vec3) -> String {
-    format!("{:+.3} {:+.3} {:+.3}", d.x, d.y, d.z)
 }
 
 #[cfg(test)]
