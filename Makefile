@@ -52,6 +52,8 @@ bench:
 # Peers timed against tactile on the same inputs (PyTorch training, Blender's paper-model add-on).
 bench-peers: build
 	python3 bench/papercraft_peers.py --tactile $(TACTILE) --meshes $(SHARED_MESHES) --faces 1000,5000 --out bench/results
+	$(CARGO) run --release --locked -q -p saliency --example synthetic_rankings -- $(OUT)/peer-train 20 500
+	python3 bench/torch_peer.py --tactile $(TACTILE) --data $(OUT)/peer-train --passes 5
 
 lint:
 	$(CARGO) fmt --all -- --check

@@ -1,3 +1,6 @@
 pub mod info;
 pub mod papercraft;
 pub mod repair;
+pub mod saliency;
+pub mod train;
+pub mod views;
