@@ -1,0 +1,165 @@
+//! The sample grid: voxel centres on a regular lattice around a mesh, with padding.
+
+use crate::VoxelError;
+use glam::Vec3;
+use mesh::Aabb;
+
+/// A regular lattice of sample points, one per voxel: sample `(i, j, k)` is the centre of a cube of
+/// side `voxel_mm` at `origin + voxel_mm * (i, j, k)`. Samples are stored x fastest, then y, then z.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Grid {
+    pub dims: [usize; 3],
+    /// Position of sample (0, 0, 0), mm.
+    pub origin: Vec3,
+    /// Edge length of one voxel, mm.
+    pub voxel_mm: f32,
+}
+
+impl Grid {
+    /// The grid that covers `bounds` with `padding` empty samples on every side, centred on it.
+    /// Fails when the voxel size is not positive or the count exceeds `max_voxels`.
+    pub fn around(
+        bounds: &Aabb,
+        voxel_mm: f32,
+        padding: usize,
+        max_voxels: u64,
+    ) -> Result<Grid, VoxelError> {
+        if !(voxel_mm.is_finite() && voxel_mm > 0.0) {
+            return Err(VoxelError::BadVoxelSize { voxel_mm });
+        }
+        let size = bounds.size();
+        let count = voxel_count(size, voxel_mm, padding);
+        if count > max_voxels {
+            return Err(VoxelError::TooManyVoxels {
+                voxels: count,
+                cap: max_voxels,
+                voxel_mm,
+                size_mm: size.to_array(),
+                fits_mm: size_that_fits(size, voxel_mm, padding, max_voxels),
+            });
+        }
+        let dims = dims_for(size, voxel_mm, padding);
+        let span = Vec3::new(
+            (dims[0] - 1) as f32,
+            (dims[1] - 1) as f32,
+            (dims[2] - 1) as f32,
+        ) * voxel_mm;
+        Ok(Grid {
+            dims,
+            origin: bounds.center() - span * 0.5,
+            voxel_mm,
+        })
+    }
+
+    pub fn len(&self) -> usize {
+        self.dims[0] * self.dims[1] * self.dims[2]
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    #[inline]
+    pub fn index(&self, [i, j, k]: [usize; 3]) -> usize {
+        i + self.dims[0] * (j + self.dims[1] * k)
+    }
+
+    #[inline]
+    pub fn coords(&self, index: usize) -> [usize; 3] {
+        let (nx, ny) = (self.dims[0], self.dims[1]);
+        [index % nx, (index / nx) % ny, index / (nx * ny)]
+    }
+
+    /// The coordinate of sample `i` along `axis`, mm (computed in f32 the same way everywhere).
+    #[inline]
+    pub fn coordinate(&self, axis: usize, i: usize) -> f32 {
+        self.origin[axis] + self.voxel_mm * i as f32
+    }
+
+    /// The position of sample `(i, j, k)`, mm.
+    #[inline]
+    pub fn position(&self, [i, j, k]: [usize; 3]) -> Vec3 {
+        Vec3::new(
+            self.coordinate(0, i),
+            self.coordinate(1, j),
+            self.coordinate(2, k),
+        )
+    }
+
+    /// The volume of one voxel, mm³.
+    pub fn voxel_volume_mm3(&self) -> f64 {
+        (self.voxel_mm as f64).powi(3)
+    }
+}
+
+fn dims_for(size: Vec3, voxel_mm: f32, padding: usize) -> [usize; 3] {
+    size.to_array()
+        .map(|s| (s as f64 / voxel_mm as f64).ceil() as usize + 1 + 2 * padding)
+}
+
+fn voxel_count(size: Vec3, voxel_mm: f32, padding: usize) -> u64 {
+    dims_for(size, voxel_mm, padding)
+        .iter()
+        .map(|&d| d as u64)
+        .fold(1u64, |a, d| a.saturating_mul(d))
+}
+
+/// The smallest voxel size (rounded up to three significant digits) whose grid fits the cap.
+fn size_that_fits(size: Vec3, voxel_mm: f32, padding: usize, max_voxels: u64) -> f32 {
+    let count = voxel_count(size, voxel_mm, padding) as f64;
+    let mut h = voxel_mm * ((count / max_voxels.max(1) as f64).cbrt() as f32).max(1.0);
+    loop {
+        let rounded = round_up_3(h);
+        if voxel_count(size, rounded, padding) <= max_voxels {
+            return rounded;
+        }
+        h = rounded * 1.01;
+    }
+}
+
+fn round_up_3(x: f32) -> f32 {
+    let e = 10f64.powi((x as f64).log10().floor() as i32 - 2);
+    ((x as f64 / e).ceil() * e) as f32
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cube(s: f32) -> Aabb {
+        Aabb {
+            min: Vec3::ZERO,
+            max: Vec3::splat(s),
+        }
+    }
+
+    #[test]
+    fn grid_is_centred_and_padded() {
+        let g = Grid::around(&cube(10.0), 1.0, 2, u64::MAX).unwrap();
+        assert_eq!(g.dims, [15, 15, 15]);
+        assert_eq!(g.position([2, 2, 2]), Vec3::ZERO);
+        assert_eq!(g.position([12, 12, 12]), Vec3::splat(10.0));
+        assert_eq!(g.coords(g.index([3, 4, 5])), [3, 4, 5]);
+    }
+
+    #[test]
+    fn the_suggested_size_fits_the_cap_and_a_bit_less_does_not() {
+        let b = cube(100.0);
+        let Err(VoxelError::TooManyVoxels { fits_mm, .. }) = Grid::around(&b, 0.1, 2, 1_000_000)
+        else {
+            panic!("expected the cap to trip")
+        };
+        assert!(Grid::around(&b, fits_mm, 2, 1_000_000).is_ok());
+        assert!(Grid::around(&b, fits_mm * 0.98, 2, 1_000_000).is_err());
+    }
+
+    #[test]
+    fn zero_negative_and_nan_sizes_are_refused() {
+        for h in [0.0, -1.0, f32::NAN, f32::INFINITY] {
+            assert!(matches!(
+                Grid::around(&cube(1.0), h, 2, u64::MAX),
+                Err(VoxelError::BadVoxelSize { .. })
+            ));
+        }
+    }
+}
