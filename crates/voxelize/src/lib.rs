@@ -151,6 +151,17 @@ pub fn voxelize(
         options.padding.max(2),
         options.max_voxels,
     )?;
+    voxelize_on(mesh, grid, options, progress)
+}
+
+/// [`voxelize`] on a given grid (for sampling several meshes at the same points); only
+/// `max_contested_fraction` of the options is used. The grid should cover the mesh.
+pub fn voxelize_on(
+    mesh: &Mesh,
+    grid: Grid,
+    options: &VoxelOptions,
+    progress: &dyn Progress,
+) -> Result<Solid, VoxelError> {
     progress.start("voxelize", 3);
     let edges = Edges::build(&mesh.faces);
     let boundary_edges = (0..edges.len()).filter(|&e| edges.is_boundary(e)).count();
