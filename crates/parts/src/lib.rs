@@ -21,7 +21,7 @@ pub mod simplify;
 pub use repair::RepairStats;
 
 use mesh::Mesh;
-use mesh::check::{CheckOptions, check_mesh};
+use mesh::topology::Edges;
 use progress::Progress;
 use rayon::prelude::*;
 use voxelize::{Grid, Labelled, OUTSIDE};
@@ -217,35 +217,25 @@ fn borders_other_cluster(grid: &Grid, labels: &[u8], cell: [usize; 3], label: u8
     })
 }
 
-/// A part must be closed, manifold, consistently wound, free of collapsed faces and enclose a
-/// positive volume.
+/// A part must be closed, manifold (every edge has two faces, every vertex one fan),
+/// consistently wound, free of collapsed faces and enclose a positive volume.
 fn check_part(mesh: &Mesh, label: u8) -> Result<(), PartsError> {
-    let r = check_mesh(
-        mesh,
-        &CheckOptions {
-            max_examples: 3,
-            ..Default::default()
-        },
-    );
-    let ok = r.boundary_edges == 0
-        && r.non_manifold_edges == 0
-        && r.non_manifold_vertices == 0
-        && r.inconsistent_edges == 0
-        && r.collapsed_faces == 0
-        && r.volume_mm3 > 0.0;
-    if ok {
+    let edges = Edges::build(&mesh.faces);
+    let mut bad_edges = 0;
+    let mut example = None;
+    for e in 0..edges.len() {
+        if edges.valence(e) != 2 || edges.is_degenerate(e) || !edges.is_consistent(&mesh.faces, e) {
+            bad_edges += 1;
+            example.get_or_insert(edges.edges[e]);
+        }
+    }
+    let pinched = repair::pinched(mesh.positions.len(), &mesh.faces, &edges).len();
+    let volume = mesh::volume::signed_volume(mesh);
+    if bad_edges == 0 && pinched == 0 && volume > 0.0 {
         Ok(())
     } else {
         Err(PartsError::Topology(format!(
-            "part {label}: {} boundary, {} non-manifold and {} inconsistent edges, {} non-manifold vertices, {} collapsed faces, volume {:.3} mm³ (examples: {:?} {:?})",
-            r.boundary_edges,
-            r.non_manifold_edges,
-            r.inconsistent_edges,
-            r.non_manifold_vertices,
-            r.collapsed_faces,
-            r.volume_mm3,
-            r.boundary_edge_examples,
-            r.non_manifold_edge_examples
+            "part {label}: {bad_edges} edges without two consistent faces (such as {example:?}), {pinched} vertices with several fans, volume {volume:.3} mm³"
         )))
     }
 }

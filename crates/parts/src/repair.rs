@@ -13,7 +13,7 @@
 //! 1. [`split_non_manifold_edges`]: the four faces on such an edge pair up around the two inside
 //!    corners of the cell face; each pair gets its own new vertex splitting the edge, placed
 //!    halfway towards the pair's side, so each pair bounds its own piece.
-//! 2. [`fans`]: every vertex whose faces form several fans becomes one vertex
+//! 2. [`pinched`]: every vertex whose faces form several fans becomes one vertex
 //!    per fan.
 //! 3. The copies of a split vertex (and any other vertices that share a position) move a fraction
 //!    of the way to the centroid of their own ring, into their own piece, so the pieces no longer
@@ -54,14 +54,15 @@ pub(crate) fn repair(
     let (mut positions, faces, split_edges) = split_non_manifold_edges(&raw, &inside)?;
     let mut origin: Vec<u32> = (0..n_raw as u32).collect();
     origin.resize(positions.len(), u32::MAX);
-    let copies = fans(positions.len(), &faces);
-    let split_vertices = copies.iter().filter(|c| c.len() > 1).count();
+    let edges = Edges::build(&faces);
+    let copies = pinched(positions.len(), &faces, &edges);
+    let split_vertices = copies.len();
     let mut faces = faces;
     // 2. One vertex per fan; the first fan keeps the original vertex.
-    for (v, fan_list) in copies.iter().enumerate() {
+    for (v, fan_list) in &copies {
         for fan in fan_list.iter().skip(1) {
-            positions.push(positions[v]);
-            origin.push(origin[v]);
+            positions.push(positions[*v as usize]);
+            origin.push(origin[*v as usize]);
             let id = (positions.len() - 1) as u32;
             for &c in fan {
                 faces[(c / 3) as usize][(c % 3) as usize] = id;
@@ -256,44 +257,66 @@ fn split_non_manifold_edges(
     Ok((positions, out, split))
 }
 
-/// Groups the corners (`3 * face + i`) of every vertex into fans joined across two-face edges:
-/// for each vertex, its fans (in order of their first corner).
-pub(crate) fn fans(n: usize, faces: &[[u32; 3]]) -> Vec<Vec<Vec<u32>>> {
-    let edges = Edges::build(faces);
+/// For each corner (`3 * face + i`), a representative of its fan: corners around one vertex are
+/// joined across every edge with exactly two faces.
+pub(crate) fn fan_roots(faces: &[[u32; 3]], edges: &Edges) -> Vec<u32> {
     let mut uf = UnionFind::new(faces.len() * 3);
-    let corner_of = |f: u32, v: u32| {
-        faces[f as usize]
-            .iter()
-            .position(|&x| x == v)
-            .map(|i| f * 3 + i as u32)
-    };
+    let next = |h: u32| 3 * (h / 3) + (h % 3 + 1) % 3;
     for e in 0..edges.len() {
         let h = edges.half_edges(e);
-        if h.len() != 2 {
+        if h.len() != 2 || edges.is_degenerate(e) {
             continue;
         }
-        let (f0, f1) = (h[0] / 3, h[1] / 3);
-        let (a, b) = half_edge_ends(faces, h[0]);
-        for v in [a, b] {
-            if let (Some(x), Some(y)) = (corner_of(f0, v), corner_of(f1, v)) {
-                uf.union(x, y);
-            }
+        let (h0, h1) = (h[0], h[1]);
+        // A half-edge's start corner sits at its first end, the next corner at its second.
+        if half_edge_ends(faces, h0).0 == half_edge_ends(faces, h1).0 {
+            uf.union(h0, h1);
+            uf.union(next(h0), next(h1));
+        } else {
+            uf.union(h0, next(h1));
+            uf.union(next(h0), h1);
         }
     }
-    let mut fans: Vec<Vec<Vec<u32>>> = vec![Vec::new(); n];
-    let mut root_of: Vec<Vec<u32>> = vec![Vec::new(); n];
-    for c in 0..(faces.len() * 3) as u32 {
-        let v = faces[(c / 3) as usize][(c % 3) as usize] as usize;
-        let r = uf.find(c);
-        match root_of[v].iter().position(|&x| x == r) {
-            Some(i) => fans[v][i].push(c),
-            None => {
-                root_of[v].push(r);
-                fans[v].push(vec![c]);
-            }
+    (0..(faces.len() * 3) as u32).map(|c| uf.find(c)).collect()
+}
+
+/// The vertices whose corners form more than one fan, each with its fans (lists of corners, in
+/// order of their first corner).
+pub(crate) fn pinched(n: usize, faces: &[[u32; 3]], edges: &Edges) -> Vec<(u32, Vec<Vec<u32>>)> {
+    let roots = fan_roots(faces, edges);
+    let vertex = |c: usize| faces[c / 3][c % 3] as usize;
+    let mut first = vec![u32::MAX; n];
+    let mut multi = vec![false; n];
+    for (c, &r) in roots.iter().enumerate() {
+        let v = vertex(c);
+        if first[v] == u32::MAX {
+            first[v] = r;
+        } else if first[v] != r {
+            multi[v] = true;
         }
     }
-    fans
+    let mut out: Vec<(u32, Vec<Vec<u32>>)> = Vec::new();
+    let mut slot = vec![usize::MAX; n];
+    for (c, &r) in roots.iter().enumerate() {
+        let v = vertex(c);
+        if !multi[v] {
+            continue;
+        }
+        if slot[v] == usize::MAX {
+            slot[v] = out.len();
+            out.push((v as u32, Vec::new()));
+        }
+        let fans = &mut out[slot[v]].1;
+        match fans
+            .iter()
+            .position(|f: &Vec<u32>| roots[f[0] as usize] == r)
+        {
+            Some(i) => fans[i].push(c as u32),
+            None => fans.push(vec![c as u32]),
+        }
+    }
+    out.sort_by_key(|x| x.0);
+    out
 }
 
 /// Groups of two or more vertices at exactly the same position (each group in index order, the

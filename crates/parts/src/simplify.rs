@@ -61,10 +61,8 @@ fn defective_vertices(n: usize, faces: &[[u32; 3]]) -> Vec<u32> {
             }
         }
     }
-    for (v, fans) in crate::repair::fans(n, faces).iter().enumerate() {
-        if fans.len() > 1 {
-            bad[v] = true;
-        }
+    for (v, _) in crate::repair::pinched(n, faces, &edges) {
+        bad[v as usize] = true;
     }
     (0..n as u32).filter(|&v| bad[v as usize]).collect()
 }

@@ -16,42 +16,51 @@ use rayon::prelude::*;
 
 const FAR: f32 = f32::INFINITY;
 
-/// For every sample, the label of the nearest seed (`seeds[s] = Some(label)`); `u8::MAX` where no
-/// seed exists at all.
-pub(crate) fn nearest_seed_labels(grid: &Grid, seeds: &[Option<u8>]) -> Vec<u8> {
+/// No seed at this sample.
+pub(crate) const NO_SEED: u8 = u8::MAX;
+
+/// For every sample, the label of the nearest seed (`seeds[s]` is a label, or [`NO_SEED`]);
+/// [`NO_SEED`] where no seed exists at all.
+pub(crate) fn nearest_seed_labels(grid: &Grid, seeds: &[u8]) -> Vec<u8> {
     let [nx, ny, nz] = grid.dims;
     // Pass 1, along z: 1-D distance to the nearest seed in the same z line. Stored y-major
-    // ([y][z][x]) so that each y slab is one contiguous chunk.
+    // ([y][z][x]) so that each y slab is one contiguous chunk; lines are swept side by side, a
+    // whole x row at a time, so every read is contiguous.
     let mut d1 = vec![FAR; grid.len()];
-    let mut l1 = vec![u8::MAX; grid.len()];
+    let mut l1 = vec![NO_SEED; grid.len()];
     d1.par_chunks_mut(nx * nz)
         .zip(l1.par_chunks_mut(nx * nz))
         .enumerate()
         .for_each(|(j, (d, l))| {
-            for i in 0..nx {
-                let at = |k: usize| i + nx * (j + ny * k);
-                // Forward then backward sweep.
-                let mut last: Option<(usize, u8)> = None;
-                for k in 0..nz {
-                    if let Some(lab) = seeds[at(k)] {
-                        last = Some((k, lab));
+            let mut last = vec![usize::MAX; nx];
+            let mut lab = vec![NO_SEED; nx];
+            for k in 0..nz {
+                let row = &seeds[nx * (j + ny * k)..][..nx];
+                for i in 0..nx {
+                    if row[i] != NO_SEED {
+                        last[i] = k;
+                        lab[i] = row[i];
                     }
-                    if let Some((k0, lab)) = last {
-                        let dd = (k - k0) as f32;
+                    if last[i] != usize::MAX {
+                        let dd = (k - last[i]) as f32;
                         d[i + nx * k] = dd * dd;
-                        l[i + nx * k] = lab;
+                        l[i + nx * k] = lab[i];
                     }
                 }
-                let mut last: Option<(usize, u8)> = None;
-                for k in (0..nz).rev() {
-                    if let Some(lab) = seeds[at(k)] {
-                        last = Some((k, lab));
+            }
+            last.fill(usize::MAX);
+            for k in (0..nz).rev() {
+                let row = &seeds[nx * (j + ny * k)..][..nx];
+                for i in 0..nx {
+                    if row[i] != NO_SEED {
+                        last[i] = k;
+                        lab[i] = row[i];
                     }
-                    if let Some((k0, lab)) = last {
-                        let dd = (k0 - k) as f32;
+                    if last[i] != usize::MAX {
+                        let dd = (last[i] - k) as f32;
                         if dd * dd < d[i + nx * k] {
                             d[i + nx * k] = dd * dd;
-                            l[i + nx * k] = lab;
+                            l[i + nx * k] = lab[i];
                         }
                     }
                 }
@@ -59,7 +68,7 @@ pub(crate) fn nearest_seed_labels(grid: &Grid, seeds: &[Option<u8>]) -> Vec<u8> 
         });
     // Pass 2, along y: envelope over y of pass-1 values; stored in the normal layout.
     let mut d2 = vec![FAR; grid.len()];
-    let mut l2 = vec![u8::MAX; grid.len()];
+    let mut l2 = vec![NO_SEED; grid.len()];
     d2.par_chunks_mut(nx * ny)
         .zip(l2.par_chunks_mut(nx * ny))
         .enumerate()
@@ -169,9 +178,9 @@ mod tests {
             ([4, 0, 4], 2),
             ([0, 6, 0], 3),
         ];
-        let mut seeds = vec![None; grid.len()];
+        let mut seeds = vec![NO_SEED; grid.len()];
         for (c, l) in seeds_at {
-            seeds[grid.index(c)] = Some(l);
+            seeds[grid.index(c)] = l;
         }
         let labels = nearest_seed_labels(&grid, &seeds);
         for s in 0..grid.len() {

@@ -313,13 +313,13 @@ pub fn label_voxels(
 
     // Signed distance: exact in the band, clamped to [h * 1e-4, h].
     let mut distance: Vec<f32> = inside.par_iter().map(|&i| if i { -h } else { h }).collect();
-    let mut seeds: Vec<Option<u8>> = vec![None; grid.len()];
+    let mut seeds = vec![feature::NO_SEED; grid.len()];
     for (&s, c) in band.iter().zip(&found) {
         let s = s as usize;
         let d = c.distance.clamp(h * 1e-4, h);
         if inside[s] {
             distance[s] = -d;
-            seeds[s] = Some(c.label);
+            seeds[s] = c.label;
         } else {
             distance[s] = d;
         }
