@@ -119,6 +119,55 @@ pub fn cylinder(center: Vec3, radius: f32, length: f32, segments: usize) -> Mesh
     )
 }
 
+/// An axis-aligned box, each side split into `n` x `n` squares.
+pub fn cuboid(min: Vec3, max: Vec3, n: usize) -> Mesh {
+    let mut m: Option<Mesh> = None;
+    // Six faces as grids over the unit square, mapped onto the box.
+    let faces: [(usize, usize, usize, f32); 6] = [
+        (0, 1, 2, 0.0),
+        (0, 1, 2, 1.0),
+        (1, 2, 0, 0.0),
+        (1, 2, 0, 1.0),
+        (2, 0, 1, 0.0),
+        (2, 0, 1, 1.0),
+    ];
+    for (u, v, w, side) in faces {
+        let mut positions = Vec::new();
+        for i in 0..=n {
+            for j in 0..=n {
+                let mut t = [0.0f32; 3];
+                t[u] = i as f32 / n as f32;
+                t[v] = j as f32 / n as f32;
+                t[w] = side;
+                positions.push(min + (max - min) * Vec3::from_array(t));
+            }
+        }
+        let id = |i: usize, j: usize| (i * (n + 1) + j) as u32;
+        let mut tris = Vec::new();
+        for i in 0..n {
+            for j in 0..n {
+                let (a, b, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+                // (u, v, w) is a cyclic axis order, so u x v = w: counter-clockwise in (u, v)
+                // faces +w; the side at 0 faces -w.
+                if side == 1.0 {
+                    tris.push([a, b, c]);
+                    tris.push([a, c, d]);
+                } else {
+                    tris.push([a, c, b]);
+                    tris.push([a, d, c]);
+                }
+            }
+        }
+        let f = Mesh::new(positions, tris, None).expect("a box side is a valid mesh");
+        match &mut m {
+            None => m = Some(f),
+            Some(m) => m.append(&f),
+        }
+    }
+    let (welded, _) = mesh::weld::weld(&m.expect("six sides"), 0.0);
+    welded
+}
+
 /// A torus around the z axis: tube radius `minor` at distance `major` from the axis.
 pub fn torus(center: Vec3, major: f32, minor: f32, nu: usize, nv: usize) -> Mesh {
     let mut positions = Vec::with_capacity(nu * nv);
@@ -256,6 +305,8 @@ mod tests {
         );
         let c = cylinder(Vec3::ZERO, 5.0, 10.0, 256);
         assert_closed_and_outward(&c, std::f64::consts::PI * 250.0, 0.01);
+        let b = cuboid(Vec3::ZERO, Vec3::new(20.0, 10.0, 5.0), 4);
+        assert_closed_and_outward(&b, 1000.0, 1e-6);
     }
 
     #[test]

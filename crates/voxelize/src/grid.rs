@@ -4,6 +4,12 @@ use crate::VoxelError;
 use glam::Vec3;
 use mesh::Aabb;
 
+/// The grid is shifted off the bounding box's centre by this fraction of a voxel. Models often
+/// have faces at round coordinates (a 20 mm cube from a CAD program); a grid centred on them
+/// would put whole layers of voxel centres exactly on those faces, where inside and outside tie.
+/// The shift is below a tenth of a voxel, so the padding still holds.
+pub const PHASE: Vec3 = Vec3::new(0.0731, 0.0417, 0.0589);
+
 /// A regular lattice of sample points, one per voxel: sample `(i, j, k)` is the centre of a cube of
 /// side `voxel_mm` at `origin + voxel_mm * (i, j, k)`. Samples are stored x fastest, then y, then z.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
@@ -46,7 +52,7 @@ impl Grid {
         ) * voxel_mm;
         Ok(Grid {
             dims,
-            origin: bounds.center() - span * 0.5,
+            origin: bounds.center() - span * 0.5 + PHASE * voxel_mm,
             voxel_mm,
         })
     }
@@ -137,8 +143,8 @@ mod tests {
     fn grid_is_centred_and_padded() {
         let g = Grid::around(&cube(10.0), 1.0, 2, u64::MAX).unwrap();
         assert_eq!(g.dims, [15, 15, 15]);
-        assert_eq!(g.position([2, 2, 2]), Vec3::ZERO);
-        assert_eq!(g.position([12, 12, 12]), Vec3::splat(10.0));
+        assert!(g.position([2, 2, 2]).distance(PHASE) < 1e-5);
+        assert!(g.position([12, 12, 12]).distance(Vec3::splat(10.0) + PHASE) < 1e-5);
         assert_eq!(g.coords(g.index([3, 4, 5])), [3, 4, 5]);
     }
 

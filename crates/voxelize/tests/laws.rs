@@ -71,6 +71,16 @@ fn voxel_volume_matches_the_analytic_volume() {
     }
 }
 
+#[test]
+fn faces_at_round_coordinates_do_not_tie() {
+    // Regression: a grid centred on a 20 mm box put whole layers of voxel centres exactly on its
+    // faces, every one of them a tied vote, and the box was refused as inconsistent.
+    let m = cuboid(Vec3::ZERO, Vec3::splat(20.0), 2);
+    let s = solid(&m, 0.5);
+    assert_eq!(s.stats.contested_voxels, 0);
+    assert_eq!(s.stats.inside_voxels, 40 * 40 * 40);
+}
+
 /// Analytic inside test of the overlapping union below, for a Monte Carlo reference volume.
 fn in_union(p: Vec3) -> bool {
     let in_sphere = p.distance(Vec3::new(0.0, 0.0, 0.0)) < 15.0;
