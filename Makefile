@@ -21,10 +21,15 @@ build:
 	$(CARGO) build --release --locked
 
 # The main job on a bundled example with the bundled default profile.
+# Until the saliency engine lands, the print demo's saliency is a stand-in written beside the
+# generated mesh (a bump around the middle of the handle, a function of position only).
 demo: build
 	@mkdir -p $(OUT)/demo
-	$(TACTILE) shapes mug --seed 1 -o $(OUT)/demo/mug.obj
-	$(TACTILE) info $(OUT)/demo/mug.obj --units mm
+	$(CARGO) run --release --locked -q -p testmeshes --example print_demo -- $(OUT)/demo
+	$(TACTILE) print $(OUT)/demo/screwdriver.obj --units mm \
+	  --saliency $(OUT)/demo/screwdriver-saliency.csv \
+	  --materials profiles/materials/tpu-petg-pla.toml -o $(OUT)/demo/print
+	@echo "3MF for PrusaSlicer: $(OUT)/demo/print/screwdriver.3mf (one STL per part and report.json beside it)"
 
 # Installs what the tests drive, when missing. As root it uses apt and pip; otherwise it lists
 # what is missing and the tests that need it skip with a message.

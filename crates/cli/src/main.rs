@@ -29,6 +29,9 @@ enum Command {
     Info(commands::info::Args),
     /// Weld, drop degenerate and duplicate faces, orient consistently and outward; write OUT.
     Repair(commands::repair::Args),
+    /// Multi-material print from per-vertex saliency: softer material where the hand grasps;
+    /// writes a 3MF, one STL per part and report.json into DIR.
+    Print(commands::print::Args),
 }
 
 fn main() {
@@ -37,6 +40,7 @@ fn main() {
     let result = match cli.command {
         Command::Info(a) => commands::info::run(a, &ui),
         Command::Repair(a) => commands::repair::run(a, &ui),
+        Command::Print(a) => commands::print::run(a, &ui),
     };
     if let Err(err) = result {
         eprintln!("error: {err:#}");
