@@ -226,6 +226,8 @@ fn lib3mf_reads_both_flavours_strictly_with_manifold_meshes() {
     }
 }
 
+/// `--info` prints one block per object; its `number_of_parts` counts closed shells, which here
+/// is one per slab.
 #[test]
 fn prusaslicer_sees_one_object_with_k_parts() {
     if !tool("prusa-slicer") {
