@@ -41,8 +41,8 @@ pub const MAX_CLUSTERS: usize = 254;
 pub struct VoxelOptions {
     /// Edge length of a voxel, mm. Default 0.5.
     pub voxel_mm: f32,
-    /// The most voxels the grid may have (bounding box plus padding). Default 64 million, about
-    /// 1.3 GB of working memory at the peak of the whole print pipeline.
+    /// The most voxels the grid may have (bounding box plus padding). Default 64 million: the
+    /// whole print pipeline then peaks at about 1 GB (measured: 1.0 GB at 60 million voxels).
     pub max_voxels: u64,
     /// Empty voxels added on each side of the bounding box. Default 2 (the re-mesher needs at
     /// least 1 below and 2 above every inside voxel).
