@@ -41,6 +41,9 @@ enum Command {
     Saliency(commands::saliency::Args),
     /// Each view's depth image and per-pixel saliency as PNG (paper figure 10).
     Views(commands::views::Args),
+    /// Multi-material print from per-vertex saliency: softer material where the hand grasps;
+    /// writes a 3MF, one STL per part and report.json into DIR.
+    Print(commands::print::Args),
 }
 
 fn main() {
@@ -53,6 +56,7 @@ fn main() {
         Command::Train(a) => commands::train::run(a, &ui),
         Command::Saliency(a) => commands::saliency::run(a, &ui),
         Command::Views(a) => commands::views::run(a, &ui),
+        Command::Print(a) => commands::print::run(a, &ui),
     };
     if let Err(err) = result {
         eprintln!("error: {err:#}");

@@ -1,5 +1,6 @@
 pub mod info;
 pub mod papercraft;
+pub mod print;
 pub mod repair;
 pub mod saliency;
 pub mod train;
