@@ -29,6 +29,11 @@ enum Command {
     Info(commands::info::Args),
     /// Weld, drop degenerate and duplicate faces, orient consistently and outward; write OUT.
     Repair(commands::repair::Args),
+    /// Draw the saliency map or a rendering suggestion (heat, clusters, wear, grip) to PNG, or
+    /// export it as PLY with vertex colours or binary glTF with a material per cluster.
+    Render(commands::render::Args),
+    /// Write the material-suggestion report: one self-contained HTML file.
+    Report(commands::report::Args),
 }
 
 fn main() {
@@ -37,6 +42,8 @@ fn main() {
     let result = match cli.command {
         Command::Info(a) => commands::info::run(a, &ui),
         Command::Repair(a) => commands::repair::run(a, &ui),
+        Command::Render(a) => commands::render::run(a, &ui),
+        Command::Report(a) => commands::report::run(a, &ui),
     };
     if let Err(err) = result {
         eprintln!("error: {err:#}");

@@ -1,2 +1,4 @@
 pub mod info;
+pub mod render;
 pub mod repair;
+pub mod report;

@@ -1,0 +1,41 @@
+//! Reports a maker can open anywhere: one self-contained HTML file (styles inline, images as
+//! base64 data URIs, no scripts, no network) built from a generic document model.
+//!
+//! - [`document`]: the model: a [`Report`] of [`Section`]s holding [`Block`]s (paragraphs,
+//!   notes, figures, tables, key-value metadata, bar charts, and part or page cards with
+//!   thumbnails). Any command builds one: `tactile report` here, and `tactile print` (parts) and
+//!   `tactile papercraft` (pages, with SVG thumbnails) beside their outputs.
+//! - [`html`]: the writer ([`write_html`]).
+//! - [`chart`]: bar charts as inline SVG.
+//! - [`materials`]: material and paper-stock profiles (TOML) and the cluster assignment.
+//! - [`suggestion`]: the material-suggestion report from saliency, clusters and a profile.
+
+pub mod chart;
+pub mod document;
+pub mod html;
+pub mod materials;
+pub mod suggestion;
+
+pub use document::{
+    Bar, BarChart, Block, Cell, Embedded, Figure, Mime, Part, Report, Section, Table,
+};
+pub use html::write_html;
+pub use materials::{Material, MaterialKind, MaterialSet, parse_materials};
+pub use suggestion::{MeshInfo, ModelInfo, SaliencyInput, SuggestionOptions, material_report};
+
+/// Why a report could not be built. Each variant says how to fix the input.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ReportError {
+    #[error("material profile: {0}")]
+    Materials(String),
+    #[error(
+        "{clusters} clusters but the material profile `{set}` lists only {materials}: use --clusters {materials} or fewer, or a profile with more materials"
+    )]
+    TooManyClusters {
+        clusters: usize,
+        materials: usize,
+        set: String,
+    },
+    #[error(transparent)]
+    Render(#[from] render::RenderError),
+}
