@@ -10,7 +10,7 @@ SHARED_MESHES ?= $(abspath ../shared/meshes)
 TACTILE := target/release/tactile
 OUT ?= out
 
-APT_PACKAGES := prusa-slicer admesh librsvg2-bin chromium chromium-driver blender xvfb
+APT_PACKAGES := prusa-slicer admesh librsvg2-bin chromium chromium-driver blender python3-numpy xvfb nodejs npm
 PIP_PACKAGES := lib3mf
 
 .PHONY: all build demo test test-deps bench bench-peers lint data profiles clean

@@ -229,14 +229,20 @@ pub fn render_view(
     let line = linear_rgb(options.edges.color);
     let bg = options.background.map(linear_rgb);
     let inv = 1.0 / (ss * ss) as f32;
+    let per_sample = options.edges.wireframe;
     let mut img = Image::new(w, h, [0, 0, 0, 0]);
     img.rgba
         .par_chunks_mut(w as usize * 4)
         .enumerate()
         .for_each(|(y, row)| {
+            // Samples of one face inside a pixel are shaded once, at their mean position (as
+            // multisampling does): edges and silhouettes keep every sample, flat interiors cost
+            // one shading per pixel. The wireframe needs its per-sample test, so it shades each.
+            let mut groups: Vec<(u32, u32, Vec2)> = Vec::with_capacity((ss * ss) as usize);
             for x in 0..w as usize {
                 let mut acc = Vec3::ZERO;
                 let mut cover = 0u32;
+                groups.clear();
                 for sy in 0..ss as usize {
                     let py = y * ss as usize + sy;
                     for sx in 0..ss as usize {
@@ -252,8 +258,18 @@ pub fn render_view(
                             continue;
                         }
                         let p = Vec2::new(px as f32 + 0.5, py as f32 + 0.5);
-                        acc += shader.shade(f as usize, p);
+                        if per_sample {
+                            acc += shader.shade(f as usize, p);
+                        } else if let Some(g) = groups.iter_mut().find(|g| g.0 == f) {
+                            g.1 += 1;
+                            g.2 += p;
+                        } else {
+                            groups.push((f, 1, p));
+                        }
                     }
+                }
+                for &(f, count, sum) in &groups {
+                    acc += shader.shade(f as usize, sum / count as f32) * count as f32;
                 }
                 let a = cover as f32 * inv;
                 let c = acc * inv; // premultiplied by coverage

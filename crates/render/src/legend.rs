@@ -39,9 +39,35 @@ pub fn tick_label(v: f32, span: f32) -> String {
     format!("{v:.decimals$}")
 }
 
+/// Round tick values inside [lo, hi] (steps of 1, 2 or 5 times a power of ten, at most 7 ticks)
+/// and their labels. Equal ends give one tick.
+pub fn ticks(lo: f32, hi: f32) -> Vec<(f32, String)> {
+    let span = (hi - lo) as f64;
+    if !(span > 0.0) || !span.is_finite() {
+        return vec![(lo, tick_label(lo, 1.0))];
+    }
+    let raw = span / 4.0;
+    let mag = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * mag)
+        .find(|&s| span / s <= 6.0)
+        .unwrap_or(10.0 * mag);
+    let decimals = if step >= 1.0 { 0 } else { (-step.log10().floor()) as usize };
+    let first = (lo as f64 / step).ceil() as i64;
+    let last = (hi as f64 / step + 1e-9).floor() as i64;
+    (first..=last)
+        .map(|i| {
+            let v = i as f64 * step;
+            let v = if v.abs() < step * 1e-9 { 0.0 } else { v };
+            (v as f32, format!("{v:.decimals$}"))
+        })
+        .collect()
+}
+
 /// Text scale for an image `height` pixels tall.
 pub fn text_scale(height: u32) -> u32 {
-    ((height as f32 / 360.0).round() as u32).max(1)
+    ((height as f32 / 300.0).round() as u32).max(1)
 }
 
 impl Legend {
@@ -51,13 +77,13 @@ impl Legend {
         let pad = 6 * s;
         match self {
             Legend::ColorBar { lo, hi, title, .. } => {
-                let span = (hi - lo).abs();
-                let ticks = (0..=4)
-                    .map(|i| text_width(&tick_label(lo + (hi - lo) * i as f32 / 4.0, span), s))
+                let ticks = ticks(*lo, *hi)
+                    .iter()
+                    .map(|(_, l)| text_width(l, s))
                     .max()
                     .unwrap_or(0);
                 let bar = bar_width(height);
-                (pad + bar + 3 * s + ticks + pad)
+                (pad + bar + 6 * s + ticks + pad)
                     .max(text_width(title, s) + 2 * pad)
                     .max(text_width("more", s) + 2 * pad)
             }
@@ -100,13 +126,11 @@ impl Legend {
                     img.fill_rect(bx, yy, bar_w, 1, colormap.srgb(t));
                 }
                 img.stroke_rect(bx - 1, top - 1, bar_w + 2, span + 2, 1, INK);
-                let v = |t: f32| lo + (hi - lo) * t;
-                for i in 0..=4 {
-                    let t = i as f32 / 4.0;
+                for (value, label) in ticks(*lo, *hi) {
+                    let t = if hi > lo { (value - lo) / (hi - lo) } else { 0.5 };
                     let yy = bottom - 1 - ((span - 1) as f32 * t).round() as i64;
-                    img.fill_rect(bx + bar_w, yy, 3 * s as i64, s as i64, INK);
-                    let label = tick_label(v(t), (hi - lo).abs());
-                    draw_text(img, bx + bar_w + 4 * s as i64, yy - lh / 2, &label, s, INK);
+                    img.fill_rect(bx + bar_w, yy, 2 * s as i64, s as i64, INK);
+                    draw_text(img, bx + bar_w + 6 * s as i64, yy - lh / 2, &label, s, INK);
                 }
                 let _ = w;
             }
@@ -148,6 +172,13 @@ mod tests {
         assert_eq!(tick_label(0.5, 1.0), "0.50");
         assert_eq!(tick_label(12.34, 20.0), "12.3");
         assert_eq!(tick_label(120.0, 200.0), "120");
+        let t: Vec<String> = ticks(-0.1, 1.0).into_iter().map(|t| t.1).collect();
+        assert_eq!(t, ["0.0", "0.2", "0.4", "0.6", "0.8", "1.0"]);
+        let t: Vec<String> = ticks(0.0, 1.0).into_iter().map(|t| t.1).collect();
+        assert_eq!(t, ["0.0", "0.2", "0.4", "0.6", "0.8", "1.0"]);
+        let t: Vec<String> = ticks(-30.0, 30.0).into_iter().map(|t| t.1).collect();
+        assert_eq!(t, ["-30", "-20", "-10", "0", "10", "20", "30"]);
+        assert_eq!(ticks(0.5, 0.5).len(), 1);
     }
 
     #[test]
@@ -162,8 +193,8 @@ mod tests {
         let mut img = Image::new(w, h, [255, 255, 255, 255]);
         legend.draw(&mut img, 0, 0, w, h);
         let x = 6 + 7;
-        let top = img.pixel(x, (h as f32 * 0.2) as u32);
-        let bottom = img.pixel(x, (h as f32 * 0.8) as u32);
+        let top = img.pixel(x, (h as f32 * 0.27) as u32);
+        let bottom = img.pixel(x, (h as f32 * 0.76) as u32);
         assert!(top[0] > 150 && top[2] < 50, "top is red: {top:?}");
         assert!(
             bottom[2] > 150 && bottom[0] < 50,

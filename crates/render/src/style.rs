@@ -42,6 +42,12 @@ impl Style {
     }
 }
 
+impl std::fmt::Display for Style {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 impl std::str::FromStr for Style {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {

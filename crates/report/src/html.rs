@@ -47,6 +47,7 @@ p { max-width: 80ch; }
 .note { background: #fff7e0; border-left: 4px solid #e0a800; padding: 8px 12px; max-width: 80ch; }
 .figs { display: flex; flex-wrap: wrap; gap: 16px; }
 figure { margin: 0; flex: 1 1 420px; max-width: 100%; }
+figure.wide { flex-basis: 100%; }
 figure img { width: 100%; height: auto; border: 1px solid var(--line); border-radius: 4px; background: #fff; }
 figcaption { color: var(--muted); font-size: 13px; margin-top: 4px; }
 table { border-collapse: collapse; font-size: 14px; margin: 4px 0; }
@@ -123,6 +124,16 @@ pub fn write_html(mut w: impl Write, report: &Report) -> io::Result<()> {
     w.write_all(h.as_bytes())
 }
 
+/// Width and height of a PNG from its header.
+fn png_size(e: &Embedded) -> Option<(u32, u32)> {
+    let b = &e.bytes;
+    if e.mime != crate::document::Mime::Png || b.len() < 24 || &b[12..16] != b"IHDR" {
+        return None;
+    }
+    let be = |i: usize| u32::from_be_bytes([b[i], b[i + 1], b[i + 2], b[i + 3]]);
+    Some((be(16), be(20)))
+}
+
 fn img(e: &Embedded) -> String {
     format!("<img src=\"{}\" alt=\"{}\">", data_uri(e), escape(&e.alt))
 }
@@ -134,8 +145,10 @@ fn block(h: &mut String, b: &Block) {
         Block::Figures(figs) => {
             h.push_str("<div class=\"figs\">\n");
             for f in figs {
+                let wide = png_size(&f.image).is_some_and(|(w, h)| w as f64 > 1.6 * h as f64);
                 h.push_str(&format!(
-                    "<figure>{}<figcaption>{}</figcaption></figure>\n",
+                    "<figure{}>{}<figcaption>{}</figcaption></figure>\n",
+                    if wide { " class=\"wide\"" } else { "" },
                     img(&f.image),
                     escape(&f.caption)
                 ));

@@ -16,7 +16,7 @@ use mesh::check::{CheckOptions, check_mesh};
 use render::legend::tick_label;
 use render::style::cluster_color;
 use render::{
-    Clusters, Colormap, FigureOptions, Geometry, Legend, Style, StyleOptions, ViewSpec,
+    Clusters, Colormap, FigureOptions, Geometry, Style, StyleOptions, ViewSpec,
     render_figure, saliency_clusters, style_surface,
 };
 
@@ -254,9 +254,13 @@ fn renders(
     let cimg = render_figure(geometry, &cl.surface, Some(&cl.legend), figure);
     Ok(Section::new("Saliency")
         .with(Block::Paragraph(format!(
-            "{} shows how likely each point is to be {}: {} is most salient. Views: {}.",
-            style.value_label,
-            "handled",
+            "How likely each point is to be {}: {} is most salient. Views: {}.",
+            match style.value_label.split(' ').next() {
+                Some("grasp") => "grasped",
+                Some("press") => "pressed",
+                Some("touch") => "touched",
+                _ => "handled",
+            },
             if style.colormap == Colormap::Jet {
                 "red"
             } else {
@@ -636,17 +640,23 @@ fn settings(
         ("view size".into(), format!("{} px", figure.size)),
         (
             "up axis".into(),
-            format!("{:?}", figure.frame.up.to_array()),
+            axis_name(figure.frame.up),
         ),
         ("histogram bins".into(), options.histogram_bins.to_string()),
     ];
-    let legend_sample = Legend::ColorBar {
-        colormap: style.colormap,
-        lo: 0.0,
-        hi: 1.0,
-        title: String::new(),
-    };
-    let _ = legend_sample;
     kv.extend(options.settings.iter().cloned());
     Section::new("Settings").with(Block::KeyValues(kv))
+}
+
+/// "+Z", "-Y", or the vector when it is no axis.
+fn axis_name(v: glam::Vec3) -> String {
+    for (axis, name) in [(glam::Vec3::X, "X"), (glam::Vec3::Y, "Y"), (glam::Vec3::Z, "Z")] {
+        if (v - axis).length() < 1e-6 {
+            return format!("+{name}");
+        }
+        if (v + axis).length() < 1e-6 {
+            return format!("-{name}");
+        }
+    }
+    format!("{:.3} {:.3} {:.3}", v.x, v.y, v.z)
 }
