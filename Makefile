@@ -10,7 +10,7 @@ SHARED_MESHES ?= $(abspath ../shared/meshes)
 TACTILE := target/release/tactile
 OUT ?= out
 
-APT_PACKAGES := prusa-slicer admesh librsvg2-bin chromium chromium-driver blender python3-numpy xvfb nodejs npm
+APT_PACKAGES := prusa-slicer admesh librsvg2-bin chromium chromium-driver blender python3-numpy xvfb nodejs
 PIP_PACKAGES := lib3mf
 
 .PHONY: all build demo test test-deps bench bench-peers lint data profiles clean
@@ -42,6 +42,14 @@ test-deps:
 	    if [ "$$(id -u)" = 0 ] || [ -n "$$VIRTUAL_ENV" ]; then python3 -m pip install -q $$p; \
 	    else echo "python package $$p missing: its tests will be skipped"; fi; }; \
 	done
+	@# The report's browser test drives the system Chromium through playwright-core (no browser
+	@# download); it is skipped with a note when this cannot be installed.
+	@if [ ! -d crates/report/tests/browser/node_modules/playwright-core ]; then \
+	  if command -v npm >/dev/null 2>&1; then \
+	    (cd crates/report/tests/browser && npm install --no-audit --no-fund --silent) \
+	      || echo "playwright-core not installed: the report's browser test will be skipped"; \
+	  else echo "npm missing: the report's browser test will be skipped"; fi; \
+	fi
 
 test: test-deps
 	TACTILE_SHARED_MESHES=$(SHARED_MESHES) $(CARGO) test --release --locked --workspace

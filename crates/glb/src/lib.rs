@@ -71,7 +71,7 @@ struct Bin {
 
 impl Bin {
     fn view(&mut self, bytes: &[u8], target: u32) -> usize {
-        while self.data.len() % 4 != 0 {
+        while !self.data.len().is_multiple_of(4) {
             self.data.push(0);
         }
         let offset = self.data.len();
@@ -120,7 +120,7 @@ fn check(scene: &Scene) -> io::Result<()> {
         ));
     }
     for (i, p) in scene.primitives.iter().enumerate() {
-        if p.indices.len() % 3 != 0 || p.indices.is_empty() {
+        if !p.indices.len().is_multiple_of(3) || p.indices.is_empty() {
             return Err(invalid(format!(
                 "primitive {i}: indices must be whole, non-empty triangles"
             )));
@@ -237,7 +237,7 @@ pub fn to_gltf(scene: &Scene) -> io::Result<(Value, Vec<u8>)> {
             "mode": 4,
         }));
     }
-    while bin.data.len() % 4 != 0 {
+    while !bin.data.len().is_multiple_of(4) {
         bin.data.push(0);
     }
 
@@ -283,7 +283,7 @@ pub fn to_gltf(scene: &Scene) -> io::Result<(Value, Vec<u8>)> {
 pub fn write_glb(mut w: impl Write, scene: &Scene) -> io::Result<()> {
     let (doc, bin) = to_gltf(scene)?;
     let mut json = serde_json::to_vec(&doc).map_err(io::Error::other)?;
-    while json.len() % 4 != 0 {
+    while !json.len().is_multiple_of(4) {
         json.push(b' ');
     }
     let total = 12 + 8 + json.len() + 8 + bin.len();

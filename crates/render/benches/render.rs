@@ -39,7 +39,10 @@ fn sphere() -> Mesh {
 }
 
 fn saliency(m: &Mesh) -> Vec<f32> {
-    m.positions.iter().map(|p| (p.y / 50.0 + 1.0) * 0.5).collect()
+    m.positions
+        .iter()
+        .map(|p| (p.y / 50.0 + 1.0) * 0.5)
+        .collect()
 }
 
 /// Everything from per-vertex values to the image: style, shading normals, framing, drawing.

@@ -53,7 +53,7 @@ mod tests {
         assert!(dark.len() > 20);
         assert!(
             dark.iter()
-                .all(|&(x, y)| x >= 1 && x < 25 && y >= 1 && y < 9)
+                .all(|&(x, y)| (1..25).contains(&x) && (1..9).contains(&y))
         );
         assert_eq!(text_width("Ab1", 2), 48);
     }

@@ -43,7 +43,7 @@ pub fn tick_label(v: f32, span: f32) -> String {
 /// and their labels. Equal ends give one tick.
 pub fn ticks(lo: f32, hi: f32) -> Vec<(f32, String)> {
     let span = (hi - lo) as f64;
-    if !(span > 0.0) || !span.is_finite() {
+    if span.is_nan() || span <= 0.0 || !span.is_finite() {
         return vec![(lo, tick_label(lo, 1.0))];
     }
     let raw = span / 4.0;
@@ -53,7 +53,11 @@ pub fn ticks(lo: f32, hi: f32) -> Vec<(f32, String)> {
         .map(|m| m * mag)
         .find(|&s| span / s <= 6.0)
         .unwrap_or(10.0 * mag);
-    let decimals = if step >= 1.0 { 0 } else { (-step.log10().floor()) as usize };
+    let decimals = if step >= 1.0 {
+        0
+    } else {
+        (-step.log10().floor()) as usize
+    };
     let first = (lo as f64 / step).ceil() as i64;
     let last = (hi as f64 / step + 1e-9).floor() as i64;
     (first..=last)
@@ -127,7 +131,11 @@ impl Legend {
                 }
                 img.stroke_rect(bx - 1, top - 1, bar_w + 2, span + 2, 1, INK);
                 for (value, label) in ticks(*lo, *hi) {
-                    let t = if hi > lo { (value - lo) / (hi - lo) } else { 0.5 };
+                    let t = if hi > lo {
+                        (value - lo) / (hi - lo)
+                    } else {
+                        0.5
+                    };
                     let yy = bottom - 1 - ((span - 1) as f32 * t).round() as i64;
                     img.fill_rect(bx + bar_w, yy, 2 * s as i64, s as i64, INK);
                     draw_text(img, bx + bar_w + 6 * s as i64, yy - lh / 2, &label, s, INK);

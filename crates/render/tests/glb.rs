@@ -32,7 +32,10 @@ fn glb_reads_back_with_colours_materials_and_geometry() {
     // One material per cluster, roughness falling as saliency rises.
     let mats: Vec<_> = doc.materials().collect();
     assert_eq!(mats.len(), k);
-    let rough: Vec<f32> = mats.iter().map(|m| m.pbr_metallic_roughness().roughness_factor()).collect();
+    let rough: Vec<f32> = mats
+        .iter()
+        .map(|m| m.pbr_metallic_roughness().roughness_factor())
+        .collect();
     for w in rough.windows(2) {
         assert!(w[1] < w[0], "roughness must fall with saliency: {rough:?}");
     }
@@ -61,7 +64,11 @@ fn glb_reads_back_with_colours_materials_and_geometry() {
             assert_eq!(c[3], 1.0);
         }
         let normals: Vec<[f32; 3]> = reader.read_normals().unwrap().collect();
-        assert!(normals.iter().all(|n| (glam::Vec3::from(*n).length() - 1.0).abs() < 1e-4));
+        assert!(
+            normals
+                .iter()
+                .all(|n| (glam::Vec3::from(*n).length() - 1.0).abs() < 1e-4)
+        );
         let material = prim.material().index().unwrap();
         let idx: Vec<u32> = reader.read_indices().unwrap().into_u32().collect();
         for t in idx.chunks(3) {
@@ -74,9 +81,10 @@ fn glb_reads_back_with_colours_materials_and_geometry() {
         }
         faces_seen += idx.len() / 3;
         // The saliency travels as a custom attribute.
-        assert!(prim
-            .attributes()
-            .any(|(s, _)| matches!(s, gltf::Semantic::Extras(ref n) if n == "SALIENCY")));
+        assert!(
+            prim.attributes()
+                .any(|(s, _)| matches!(s, gltf::Semantic::Extras(ref n) if n == "SALIENCY"))
+        );
     }
     assert_eq!(faces_seen, mug.faces.len());
     let _ = values;
@@ -87,7 +95,14 @@ fn clusters_style_colours_follow_the_clusters() {
     let (_, _, st, clusters, bytes) = export(4, Style::Clusters);
     let g = gltf::Gltf::from_slice(&bytes).unwrap();
     let blob = g.blob.as_deref().unwrap();
-    let prim = g.document.meshes().next().unwrap().primitives().next().unwrap();
+    let prim = g
+        .document
+        .meshes()
+        .next()
+        .unwrap()
+        .primitives()
+        .next()
+        .unwrap();
     let colors: Vec<[u8; 4]> = prim
         .reader(|_| Some(blob))
         .read_colors(0)
@@ -176,10 +191,17 @@ json.dump({
         return;
     }
     assert_eq!(r["objects"], 1, "{r}");
-    assert_eq!(r["faces"].as_u64().unwrap() as usize, mug.faces.len(), "{r}");
+    assert_eq!(
+        r["faces"].as_u64().unwrap() as usize,
+        mug.faces.len(),
+        "{r}"
+    );
     let mats = r["materials"].as_array().unwrap();
     assert_eq!(mats.len(), k, "{r}");
-    assert!(!r["color_attributes"].as_array().unwrap().is_empty(), "no vertex colours: {r}");
+    assert!(
+        !r["color_attributes"].as_array().unwrap().is_empty(),
+        "no vertex colours: {r}"
+    );
     let rough = |name: &str| r["roughness"][name].as_f64().unwrap();
     assert!(rough("cluster 3") < rough("cluster 1"), "{r}");
 }

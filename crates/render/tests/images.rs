@@ -45,16 +45,27 @@ fn check_golden(name: &str, img: &Image) {
         eprintln!("updated {}", path.display());
         return;
     }
-    let bytes = std::fs::read(&path)
-        .unwrap_or_else(|e| panic!("{}: {e} (run with TACTILE_UPDATE_GOLDENS=1)", path.display()));
+    let bytes = std::fs::read(&path).unwrap_or_else(|e| {
+        panic!(
+            "{}: {e} (run with TACTILE_UPDATE_GOLDENS=1)",
+            path.display()
+        )
+    });
     let golden = Image::read_png(&bytes[..]).unwrap();
-    let (count, worst) = count_differing_pixels(img, &golden, 24)
-        .unwrap_or_else(|| panic!("{name}: size {}x{} differs from the golden's {}x{}", img.width, img.height, golden.width, golden.height));
+    let (count, worst) = count_differing_pixels(img, &golden, 24).unwrap_or_else(|| {
+        panic!(
+            "{name}: size {}x{} differs from the golden's {}x{}",
+            img.width, img.height, golden.width, golden.height
+        )
+    });
     let allowed = (img.width * img.height) as usize / 200; // 0.5%
     if count > allowed {
         let out = std::env::temp_dir().join(format!("{name}.actual.png"));
         std::fs::write(&out, img.to_png()).unwrap();
-        panic!("{name}: {count} pixels differ (worst {worst}), allowed {allowed}; actual written to {}", out.display());
+        panic!(
+            "{name}: {count} pixels differ (worst {worst}), allowed {allowed}; actual written to {}",
+            out.display()
+        );
     }
 }
 
@@ -110,7 +121,10 @@ fn same_input_same_pixels_on_any_thread_count() {
     let st = styled(&mug, Style::Grip);
     let opts = figure(&[View::Front, View::ThreeQuarter], 300);
     let a = draw(&mug, &st, &opts);
-    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
     let b = one.install(|| draw(&mug, &st, &opts));
     assert_eq!(a, b);
     assert_eq!(a.to_png(), draw(&mug, &st, &opts).to_png());
@@ -156,15 +170,23 @@ fn a_framed_cube_covers_the_expected_area_and_antialiasing_softens_its_edges() {
     };
     let opts = transparent(200, 3, tilted, 0.1);
     let img = render_figure(&g, &surface, None, &opts);
-    let alpha: Vec<f32> = img.rgba.chunks_exact(4).map(|p| p[3] as f32 / 255.0).collect();
+    let alpha: Vec<f32> = img
+        .rgba
+        .chunks_exact(4)
+        .map(|p| p[3] as f32 / 255.0)
+        .collect();
     let partial = alpha.iter().filter(|&&a| a > 0.05 && a < 0.95).count();
     assert!(partial > 100, "only {partial} partly covered pixels");
     let area: f32 = alpha.iter().sum();
     // Seen from 30 degrees round, the cube is 20 (cos 30 + sin 30) wide and 20 tall; that width
     // is 80% of the view.
     let mm_per_px = 20.0 * (30f32.to_radians().cos() + 30f32.to_radians().sin()) / 160.0;
-    let expected = 20.0 * (30f32.to_radians().cos() + 30f32.to_radians().sin()) * 20.0 / (mm_per_px * mm_per_px);
-    assert!((area - expected).abs() / expected < 0.01, "{area} vs {expected}");
+    let expected = 20.0 * (30f32.to_radians().cos() + 30f32.to_radians().sin()) * 20.0
+        / (mm_per_px * mm_per_px);
+    assert!(
+        (area - expected).abs() / expected < 0.01,
+        "{area} vs {expected}"
+    );
 }
 
 #[test]
@@ -172,7 +194,12 @@ fn the_key_light_comes_from_the_upper_left() {
     let sphere = common::sphere(Vec3::ZERO, 10.0, 48, 64);
     let surface = Surface::uniform(sphere.positions.len(), [180, 180, 180], 0.0, 1.0);
     let g = Geometry::new(&sphere, 40.0);
-    let img = render_figure(&g, &surface, None, &transparent(200, 2, ViewSpec::Named(View::Front), 0.05));
+    let img = render_figure(
+        &g,
+        &surface,
+        None,
+        &transparent(200, 2, ViewSpec::Named(View::Front), 0.05),
+    );
     let mut best = (0u32, 0u32, 0u8);
     for y in 0..200 {
         for x in 0..200 {
@@ -185,7 +212,12 @@ fn the_key_light_comes_from_the_upper_left() {
     assert!(best.0 < 100 && best.1 < 100, "brightest at {best:?}");
     // The lit side is clearly brighter than the opposite side.
     let at = |x: u32, y: u32| img.pixel(x, y)[0] as i32;
-    assert!(at(60, 60) - at(140, 140) > 40, "{} vs {}", at(60, 60), at(140, 140));
+    assert!(
+        at(60, 60) - at(140, 140) > 40,
+        "{} vs {}",
+        at(60, 60),
+        at(140, 140)
+    );
 }
 
 #[test]
@@ -228,17 +260,33 @@ fn views_put_things_where_they_belong() {
         assert!(n > 0.0, "channel {ch} not seen");
         (sx / n, sy / n)
     };
-    let shot = |v: View| render_figure(&g, &surface, None, &transparent(120, 1, ViewSpec::Named(v), 0.05));
+    let shot = |v: View| {
+        render_figure(
+            &g,
+            &surface,
+            None,
+            &transparent(120, 1, ViewSpec::Named(v), 0.05),
+        )
+    };
     let front = shot(View::Front);
     let (red, green) = (centroid(&front, 0), centroid(&front, 1));
     assert!(red.0 > 80.0, "+X is on the right from the front: {red:?}");
     assert!(green.1 < 40.0, "+Y is at the top: {green:?}");
     let right = shot(View::Right);
-    assert!(centroid(&right, 2).0 < 40.0, "from the right, +Z (front) is on the left");
+    assert!(
+        centroid(&right, 2).0 < 40.0,
+        "from the right, +Z (front) is on the left"
+    );
     let top = shot(View::Top);
-    assert!(centroid(&top, 2).1 > 80.0, "from the top, the front is at the bottom");
+    assert!(
+        centroid(&top, 2).1 > 80.0,
+        "from the top, the front is at the bottom"
+    );
     let back = shot(View::Back);
-    assert!(centroid(&back, 0).0 < 40.0, "from the back, +X is on the left");
+    assert!(
+        centroid(&back, 0).0 < 40.0,
+        "from the back, +X is on the left"
+    );
 }
 
 #[test]
@@ -248,15 +296,30 @@ fn outlines_and_wireframe_add_lines() {
     let mut opts = figure(&[View::ThreeQuarter], 200);
     opts.legend = false;
     opts.view_labels = false;
-    let dark = |img: &Image| img.rgba.chunks_exact(4).filter(|p| p[0] < 70 && p[1] < 70 && p[2] < 70).count();
+    let dark = |img: &Image| {
+        img.rgba
+            .chunks_exact(4)
+            .filter(|p| p[0] < 70 && p[1] < 70 && p[2] < 70)
+            .count()
+    };
     opts.view.edges.outline = false;
     let plain = draw(&mug, &st, &opts);
     opts.view.edges.outline = true;
     let outlined = draw(&mug, &st, &opts);
     opts.view.edges.wireframe = true;
     let wired = draw(&mug, &st, &opts);
-    assert!(dark(&outlined) > dark(&plain) + 200, "{} vs {}", dark(&outlined), dark(&plain));
-    assert!(dark(&wired) > dark(&outlined) + 1000, "{} vs {}", dark(&wired), dark(&outlined));
+    assert!(
+        dark(&outlined) > dark(&plain) + 200,
+        "{} vs {}",
+        dark(&outlined),
+        dark(&plain)
+    );
+    assert!(
+        dark(&wired) > dark(&outlined) + 1000,
+        "{} vs {}",
+        dark(&wired),
+        dark(&outlined)
+    );
 }
 
 #[test]

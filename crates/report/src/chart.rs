@@ -14,7 +14,7 @@ const BOTTOM: f64 = 52.0;
 
 /// A "nice" step near `span / target` (1, 2 or 5 times a power of ten).
 pub fn nice_step(span: f64, target: usize) -> f64 {
-    if !(span > 0.0) || !span.is_finite() {
+    if span.is_nan() || span <= 0.0 || !span.is_finite() {
         return 1.0;
     }
     let raw = span / target.max(1) as f64;

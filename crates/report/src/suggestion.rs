@@ -16,8 +16,8 @@ use mesh::check::{CheckOptions, check_mesh};
 use render::legend::tick_label;
 use render::style::cluster_color;
 use render::{
-    Clusters, Colormap, FigureOptions, Geometry, Style, StyleOptions, ViewSpec,
-    render_figure, saliency_clusters, style_surface,
+    Clusters, Colormap, FigureOptions, Geometry, Style, StyleOptions, ViewSpec, render_figure,
+    saliency_clusters, style_surface,
 };
 
 /// Where the saliency came from: a model's metadata, or a file of values.
@@ -638,10 +638,7 @@ fn settings(
                 .join(", "),
         ),
         ("view size".into(), format!("{} px", figure.size)),
-        (
-            "up axis".into(),
-            axis_name(figure.frame.up),
-        ),
+        ("up axis".into(), axis_name(figure.frame.up)),
         ("histogram bins".into(), options.histogram_bins.to_string()),
     ];
     kv.extend(options.settings.iter().cloned());
@@ -650,7 +647,11 @@ fn settings(
 
 /// "+Z", "-Y", or the vector when it is no axis.
 fn axis_name(v: glam::Vec3) -> String {
-    for (axis, name) in [(glam::Vec3::X, "X"), (glam::Vec3::Y, "Y"), (glam::Vec3::Z, "Z")] {
+    for (axis, name) in [
+        (glam::Vec3::X, "X"),
+        (glam::Vec3::Y, "Y"),
+        (glam::Vec3::Z, "Z"),
+    ] {
         if (v - axis).length() < 1e-6 {
             return format!("+{name}");
         }

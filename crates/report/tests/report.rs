@@ -63,7 +63,10 @@ fn report_has_every_section_and_a_row_per_cluster() {
         "Settings",
     ] {
         section(&r, t);
-        assert!(html.contains(&format!(">{t}</h2>")), "{t} missing from the HTML");
+        assert!(
+            html.contains(&format!(">{t}</h2>")),
+            "{t} missing from the HTML"
+        );
     }
     let table = section(&r, "Clusters and suggested materials")
         .blocks
@@ -89,7 +92,10 @@ fn report_has_every_section_and_a_row_per_cluster() {
         })
         .sum();
     let expected = mesh::normals::surface_area(&common::mug());
-    assert!((total - expected).abs() / expected < 1e-9, "{total} vs {expected}");
+    assert!(
+        (total - expected).abs() / expected < 1e-9,
+        "{total} vs {expected}"
+    );
     // Model metadata is shown.
     assert!(html.contains("simulated crowd on procedural objects"));
     assert!(html.contains("2026-12-01"));
@@ -187,16 +193,34 @@ fn report_opens_in_headless_chromium_without_errors_or_network() {
         String::from_utf8_lossy(&out.stderr)
     );
     let r: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!(r["errors"].as_array().unwrap().len(), 0, "console errors: {r}");
-    assert_eq!(r["requests"].as_array().unwrap().len(), 0, "network requests: {r}");
+    assert_eq!(
+        r["errors"].as_array().unwrap().len(),
+        0,
+        "console errors: {r}"
+    );
+    assert_eq!(
+        r["requests"].as_array().unwrap().len(),
+        0,
+        "network requests: {r}"
+    );
     let images = r["images"].as_array().unwrap();
     assert_eq!(images.len(), 9);
-    assert!(images.iter().all(|i| i["ok"] == true), "an image failed to load: {r}");
+    assert!(
+        images.iter().all(|i| i["ok"] == true),
+        "an image failed to load: {r}"
+    );
     let img = render::Image::read_png(&std::fs::read(&shot).unwrap()[..]).unwrap();
     assert!(img.width >= 1000 && img.height >= 800);
     // Not blank: many pixels differ from the background, in several colours.
-    let non_white = img.rgba.chunks_exact(4).filter(|p| p[0] < 235 || p[1] < 235 || p[2] < 235).count();
-    assert!(non_white > 20_000, "screenshot nearly blank: {non_white} non-white pixels");
+    let non_white = img
+        .rgba
+        .chunks_exact(4)
+        .filter(|p| p[0] < 235 || p[1] < 235 || p[2] < 235)
+        .count();
+    assert!(
+        non_white > 20_000,
+        "screenshot nearly blank: {non_white} non-white pixels"
+    );
     if let Some(dest) = std::env::var_os("TACTILE_REPORT_SCREENSHOT") {
         std::fs::copy(&shot, dest).unwrap();
     }

@@ -89,7 +89,14 @@ pub fn cylinder(center: Vec3, r: f32, h: f32, seg: usize, rings: usize) -> Mesh 
 /// A mug: a cylinder body (80 mm tall, radius 40) and a torus handle on +X.
 pub fn mug() -> Mesh {
     let mut m = cylinder(Vec3::ZERO, 40.0, 80.0, 48, 8);
-    m.append(&torus(Vec3::new(48.0, 0.0, 0.0), Vec3::Z, 22.0, 6.0, 32, 12));
+    m.append(&torus(
+        Vec3::new(48.0, 0.0, 0.0),
+        Vec3::Z,
+        22.0,
+        6.0,
+        32,
+        12,
+    ));
     m
 }
 

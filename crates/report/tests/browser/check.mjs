@@ -16,7 +16,7 @@ const context = await chromium.launchPersistentContext(profile, {
     "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
     "--disable-background-networking", "--disable-component-update", "--disable-sync",
   ],
-  viewport: { width: 1200, height: 900 },
+  viewport: { width: 1200, height: Number(process.env.VIEWPORT_H ?? 900) },
 });
 const page = context.pages()[0] ?? (await context.newPage());
 const errors = [];

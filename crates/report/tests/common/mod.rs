@@ -5,7 +5,12 @@ use glam::Vec3;
 use mesh::Mesh;
 use std::f32::consts::TAU;
 
-fn ring_mesh(n: usize, m: usize, at: impl Fn(usize, usize) -> Vec3, wrap_j: bool) -> (Vec<Vec3>, Vec<[u32; 3]>) {
+fn ring_mesh(
+    n: usize,
+    m: usize,
+    at: impl Fn(usize, usize) -> Vec3,
+    wrap_j: bool,
+) -> (Vec<Vec3>, Vec<[u32; 3]>) {
     let mut p = Vec::new();
     for i in 0..n {
         for j in 0..m {
@@ -32,7 +37,11 @@ pub fn mug() -> Mesh {
         rings + 1,
         |i, j| {
             let u = i as f32 / seg as f32 * TAU;
-            Vec3::new(40.0 * u.cos(), -40.0 + 80.0 * j as f32 / rings as f32, -40.0 * u.sin())
+            Vec3::new(
+                40.0 * u.cos(),
+                -40.0 + 80.0 * j as f32 / rings as f32,
+                -40.0 * u.sin(),
+            )
         },
         false,
     );
@@ -52,7 +61,9 @@ pub fn mug() -> Mesh {
         |i, j| {
             let u = i as f32 / 28.0 * TAU;
             let v = j as f32 / 10.0 * TAU;
-            Vec3::new(48.0, 0.0, 0.0) + Vec3::new(u.cos(), u.sin(), 0.0) * (22.0 + 6.0 * v.cos()) + Vec3::Z * (6.0 * v.sin())
+            Vec3::new(48.0, 0.0, 0.0)
+                + Vec3::new(u.cos(), u.sin(), 0.0) * (22.0 + 6.0 * v.cos())
+                + Vec3::Z * (6.0 * v.sin())
         },
         true,
     );
@@ -68,7 +79,10 @@ pub fn saliency(m: &Mesh) -> Vec<f32> {
 }
 
 pub fn confidence(m: &Mesh) -> Vec<f32> {
-    m.positions.iter().map(|p| 0.5 + 0.5 * (p.y / 40.0)).collect()
+    m.positions
+        .iter()
+        .map(|p| 0.5 + 0.5 * (p.y / 40.0))
+        .collect()
 }
 
 pub const MATERIALS: &str = r##"
