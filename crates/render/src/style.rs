@@ -209,7 +209,7 @@ pub fn cluster_color(colormap: Colormap, i: usize, k: usize) -> [u8; 3] {
 fn cluster_label(options: &StyleOptions, c: &Clusters, i: usize) -> String {
     let span = (c.range[c.k() - 1][1] - c.range[0][0]).abs() as f32;
     let r = format!(
-        "{}-{}",
+        "{} to {}",
         tick_label(c.range[i][0] as f32, span),
         tick_label(c.range[i][1] as f32, span)
     );

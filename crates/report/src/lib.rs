@@ -9,6 +9,23 @@
 //! - [`chart`]: bar charts as inline SVG.
 //! - [`materials`]: material and paper-stock profiles (TOML) and the cluster assignment.
 //! - [`suggestion`]: the material-suggestion report from saliency, clusters and a profile.
+//!
+//! A command that makes things writes its own report beside its outputs like this:
+//!
+//! ```
+//! use report::*;
+//! let mut r = Report::new("Print: mug");
+//! r.push(Section::new("Parts").with(Block::Parts(vec![Part {
+//!     title: "Part 1: TPU 85A".into(),
+//!     thumbnail: Some(Embedded::svg("<svg xmlns='http://www.w3.org/2000/svg' width='10' height='10'/>", "part 1")),
+//!     fields: vec![("volume".into(), "12.3 cm³".into()), ("mass".into(), "14.8 g".into())],
+//!     file: Some("mug_part1.stl".into()),
+//! }])));
+//! r.push(Section::new("Settings").with(Block::KeyValues(vec![("voxel".into(), "0.5 mm".into())])));
+//! let mut html = Vec::new();
+//! write_html(&mut html, &r).unwrap();
+//! assert!(String::from_utf8(html).unwrap().contains("mug_part1.stl"));
+//! ```
 
 pub mod chart;
 pub mod document;
