@@ -5,17 +5,19 @@
 //!
 //! ```toml
 //! name = "TPU + PLA"            # optional: the set's name
-//! [[material]]                  # print materials, softest first
+//! description = "..."          # optional
+//! [[material]]                  # print materials, softest first ([[materials]] also read)
 //! name = "TPU 85A"
 //! shore = "85A"                 # string or number (optional)
-//! color = "#e4572e"             # optional
+//! color = "#e4572e"             # optional (`colour` also read)
 //! density_g_cm3 = 1.21          # optional
 //!
 //! [[stock]]                     # or paper stocks, lightest first
 //! name = "80 gsm copy paper"
-//! gsm = 80                      # optional, g/m²
+//! gsm = 80                      # optional, g/m² (`grammage_gsm` also read)
 //! thickness_mm = 0.1            # optional
 //! color = "#ffffff"             # optional
+//! note = "office copy paper"    # optional (`description` also read)
 //! ```
 //!
 //! Assignment follows the paper: for printing (section 7.2) the more a region is grasped, the
@@ -48,12 +50,15 @@ pub struct Material {
     /// Paper weight, g/m².
     pub gsm: Option<f64>,
     pub thickness_mm: Option<f64>,
+    /// A remark shown beside it.
+    pub note: Option<String>,
 }
 
 /// A parsed profile.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MaterialSet {
     pub name: String,
+    pub description: Option<String>,
     pub kind: MaterialKind,
     pub items: Vec<Material>,
 }
@@ -61,9 +66,10 @@ pub struct MaterialSet {
 #[derive(Deserialize)]
 struct RawFile {
     name: Option<String>,
-    #[serde(default)]
+    description: Option<String>,
+    #[serde(default, alias = "materials")]
     material: Vec<RawMaterial>,
-    #[serde(default)]
+    #[serde(default, alias = "stocks")]
     stock: Vec<RawMaterial>,
 }
 
@@ -71,10 +77,14 @@ struct RawFile {
 struct RawMaterial {
     name: String,
     shore: Option<toml::Value>,
+    #[serde(alias = "colour")]
     color: Option<String>,
     density_g_cm3: Option<f64>,
+    #[serde(alias = "grammage_gsm")]
     gsm: Option<f64>,
     thickness_mm: Option<f64>,
+    #[serde(alias = "description")]
+    note: Option<String>,
 }
 
 /// Parses a profile; `fallback_name` names the set when the file does not (the file stem).
@@ -133,10 +143,12 @@ pub fn parse_materials(text: &str, fallback_name: &str) -> Result<MaterialSet, R
             density_g_cm3: m.density_g_cm3,
             gsm: m.gsm,
             thickness_mm: m.thickness_mm,
+            note: m.note,
         });
     }
     Ok(MaterialSet {
         name: raw.name.unwrap_or_else(|| fallback_name.to_string()),
+        description: raw.description,
         kind,
         items,
     })
@@ -224,6 +236,20 @@ density_g_cm3 = 1.24
         assert_eq!(s.name, "paper");
         assert_eq!(s.assign(3).unwrap(), vec![0, 1, 2]);
         assert_eq!(s.assign(2).unwrap(), vec![0, 2]);
+    }
+
+    #[test]
+    fn reads_the_print_and_papercraft_spellings() {
+        let print = "name = \"TPU + PLA\"\ndescription = \"grip over a body\"\n[[materials]]\nname = \"TPU 95A\"\nshore = \"95A\"\ncolour = \"#2E7D32\"\ndensity_g_cm3 = 1.22\n[[materials]]\nname = \"PLA\"\nshore = \"83D\"\ncolour = \"#ECEFF1\"\n";
+        let s = parse_materials(print, "x").unwrap();
+        assert_eq!(s.kind, MaterialKind::Print);
+        assert_eq!(s.description.as_deref(), Some("grip over a body"));
+        assert_eq!(s.items[0].color, Some([0x2e, 0x7d, 0x32]));
+        let paper = "[[stock]]\nname = \"80 gsm paper\"\ngrammage_gsm = 80\nthickness_mm = 0.10\nnote = \"soft\"\n";
+        let s = parse_materials(paper, "x").unwrap();
+        assert_eq!(s.kind, MaterialKind::Paper);
+        assert_eq!(s.items[0].gsm, Some(80.0));
+        assert_eq!(s.items[0].note.as_deref(), Some("soft"));
     }
 
     #[test]

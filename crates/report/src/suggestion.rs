@@ -224,7 +224,14 @@ fn summary(
         (
             "materials".into(),
             materials.map_or("none given (--materials FILE)".into(), |m| {
-                format!("{} ({} entries)", m.name, m.items.len())
+                format!(
+                    "{} ({} entries){}",
+                    m.name,
+                    m.items.len(),
+                    m.description
+                        .as_ref()
+                        .map_or(String::new(), |d| format!(": {d}"))
+                )
             }),
         ),
     ];
@@ -444,7 +451,8 @@ fn cluster_table(
                         m.density_g_cm3.map(|d| format!("{d:.2} g/cm³")),
                     ]
                 };
-                let d: Vec<String> = detail.into_iter().flatten().collect();
+                let mut d: Vec<String> = detail.into_iter().flatten().collect();
+                d.extend(m.note.clone());
                 row.push(if d.is_empty() {
                     Cell::Missing("-".into())
                 } else {
