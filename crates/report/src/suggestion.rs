@@ -13,6 +13,7 @@ use crate::materials::{MaterialKind, MaterialSet};
 use cluster::IslandOptions;
 use mesh::Mesh;
 use mesh::check::{CheckOptions, check_mesh};
+use progress::Progress;
 use render::legend::tick_label;
 use render::style::cluster_color;
 use render::{
@@ -102,13 +103,14 @@ fn fmt(v: f64, decimals: usize) -> String {
     format!("{v:.decimals$}")
 }
 
-/// Builds the report.
+/// Builds the report, reporting each section to `progress`.
 pub fn material_report(
     mesh: &Mesh,
     info: &MeshInfo,
     input: &SaliencyInput,
     materials: Option<&MaterialSet>,
     options: &SuggestionOptions,
+    progress: &dyn Progress,
 ) -> Result<Report, ReportError> {
     let n = mesh.positions.len();
     render::check_values(input.values, n, "saliency")?;
@@ -157,30 +159,41 @@ pub fn material_report(
         "Written by tactile {} (Tactile Mesh Saliency, Lau et al., SIGGRAPH 2016). Self-contained: nothing in this file is loaded from elsewhere.",
         env!("CARGO_PKG_VERSION")
     ));
-    report.push(summary(mesh, info, input, k, materials));
-    report.push(renders(
-        mesh,
-        &geometry,
-        input.values,
-        &style,
-        &figure,
-        &clusters,
-    )?);
-    report.push(histogram(input.values, options));
-    report.push(confidence(mesh, &geometry, input.confidence, &figure)?);
-    report.push(cluster_table(
-        mesh,
-        &geometry,
-        &clusters,
-        materials,
-        assigned.as_deref(),
-        &style,
-        &figure,
-        options,
-    ));
-    report.push(suggestions(mesh, &geometry, input.values, &style, &figure)?);
-    report.push(model(&input.model));
-    report.push(settings(&style, &figure, options, k));
+    progress.start("report", 8);
+    let step = |section: Section, report: &mut Report| {
+        report.push(section);
+        progress.advance(1);
+    };
+    step(summary(mesh, info, input, k, materials), &mut report);
+    step(
+        renders(mesh, &geometry, input.values, &style, &figure, &clusters)?,
+        &mut report,
+    );
+    step(histogram(input.values, options), &mut report);
+    step(
+        confidence(mesh, &geometry, input.confidence, &figure)?,
+        &mut report,
+    );
+    step(
+        cluster_table(
+            mesh,
+            &geometry,
+            &clusters,
+            materials,
+            assigned.as_deref(),
+            &style,
+            &figure,
+            options,
+        ),
+        &mut report,
+    );
+    step(
+        suggestions(mesh, &geometry, input.values, &style, &figure)?,
+        &mut report,
+    );
+    step(model(&input.model), &mut report);
+    step(settings(&style, &figure, options, k), &mut report);
+    progress.finish();
     Ok(report)
 }
 

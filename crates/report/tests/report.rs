@@ -36,7 +36,15 @@ fn build(with_confidence: bool, with_materials: bool) -> (Report, String) {
         name: "mug.obj".into(),
         ..MeshInfo::default()
     };
-    let r = material_report(&mug, &info, &input, materials.as_ref(), &options).unwrap();
+    let r = material_report(
+        &mug,
+        &info,
+        &input,
+        materials.as_ref(),
+        &options,
+        &progress::Silent,
+    )
+    .unwrap();
     let mut out = Vec::new();
     write_html(&mut out, &r).unwrap();
     (r, String::from_utf8(out).unwrap())
@@ -144,7 +152,15 @@ fn more_clusters_than_materials_is_an_error() {
         clusters: Some(3),
         ..SuggestionOptions::default()
     };
-    let e = material_report(&mug, &MeshInfo::default(), &input, Some(&two), &options).unwrap_err();
+    let e = material_report(
+        &mug,
+        &MeshInfo::default(),
+        &input,
+        Some(&two),
+        &options,
+        &progress::Silent,
+    )
+    .unwrap_err();
     assert!(e.to_string().contains("--clusters 2"), "{e}");
 }
 

@@ -119,8 +119,16 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
             extra: Vec::new(),
         },
     };
-    let doc = report::material_report(&input.mesh, &info, &saliency, materials.as_ref(), &options)
-        .map_err(|e| bad_input(format!("{}: {e}", args.look.saliency.display())))?;
+    let bar = ui.progress();
+    let doc = report::material_report(
+        &input.mesh,
+        &info,
+        &saliency,
+        materials.as_ref(),
+        &options,
+        &bar,
+    )
+    .map_err(|e| bad_input(format!("{}: {e}", args.look.saliency.display())))?;
     write_atomic(&args.output, |w| report::write_html(w, &doc))?;
     ui.note(format!(
         "wrote {} ({} sections{})",
