@@ -142,3 +142,36 @@ pub fn render_figure(
     }
     img
 }
+
+/// A small picture of a mesh for cards and part lists: one view, no legend or caption, vertex
+/// colours (sRGB) or a neutral grey, on white. For example a printed part or a papercraft piece
+/// in a report.
+pub fn thumbnail(
+    mesh: &mesh::Mesh,
+    colors: Option<&[[u8; 3]]>,
+    view: ViewSpec,
+    frame: Frame,
+    size: u32,
+) -> Image {
+    let n = mesh.positions.len();
+    let mut surface = Surface::uniform(n, [190, 190, 195], 0.2, 30.0);
+    if let Some(c) = colors.filter(|c| c.len() == n) {
+        surface.color = crate::surface::ColorSource::Vertex(
+            c.iter().map(|&c| crate::color::linear_rgb(c)).collect(),
+        );
+    }
+    let options = FigureOptions {
+        views: vec![view],
+        size,
+        frame,
+        legend: false,
+        view_labels: false,
+        ..FigureOptions::default()
+    };
+    render_figure(
+        &Geometry::new(mesh, options.crease_deg),
+        &surface,
+        None,
+        &options,
+    )
+}

@@ -32,7 +32,7 @@ pub use clusters::{Clusters, saliency_clusters};
 pub use colormap::Colormap;
 pub use draw::{Edges, Geometry, Light, Lighting, ViewOptions, render_view};
 pub use export::{GlbOptions, glb_scene, ply_attributes};
-pub use figure::{FigureOptions, render_figure};
+pub use figure::{FigureOptions, render_figure, thumbnail};
 pub use image::Image;
 pub use legend::Legend;
 pub use style::{Style, StyleOptions, Styled, ValueRange, style_surface};

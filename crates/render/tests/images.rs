@@ -336,3 +336,25 @@ fn values_of_the_wrong_length_or_not_finite_are_errors() {
     let e = style_surface(&mug, &flat, None, Style::Grip, &StyleOptions::default()).unwrap_err();
     assert!(e.to_string().contains("distinct"), "{e}");
 }
+
+#[test]
+fn thumbnails_show_the_mesh_in_its_colours() {
+    let mug = common::mug();
+    let red = vec![[200, 30, 30]; mug.positions.len()];
+    let img = thumbnail(
+        &mug,
+        Some(&red),
+        ViewSpec::Named(View::ThreeQuarter),
+        Frame::Y_UP,
+        96,
+    );
+    assert_eq!((img.width, img.height), (96, 96));
+    let reddish = img
+        .rgba
+        .chunks_exact(4)
+        .filter(|p| p[0] > 80 && p[1] < 90 && p[0] > 2 * p[1])
+        .count();
+    assert!(reddish > 96 * 96 / 5, "{reddish}");
+    let grey = thumbnail(&mug, None, ViewSpec::Named(View::Front), Frame::Y_UP, 96);
+    assert!(!grey.is_uniform());
+}
