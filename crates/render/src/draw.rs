@@ -128,6 +128,9 @@ impl Default for Edges {
     }
 }
 
+/// The largest side of the supersampled grid (8 bytes per sample: 512 MiB at this size).
+pub const MAX_SAMPLES_SIDE: u32 = 8192;
+
 /// Settings for one view.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ViewOptions {
@@ -152,11 +155,13 @@ impl Default for ViewOptions {
 }
 
 impl ViewOptions {
-    /// The supersampling factor used for an image `height` pixels tall.
+    /// The supersampling factor used for an image `height` pixels tall; lowered so that the
+    /// sample grid stays within [`MAX_SAMPLES_SIDE`] (memory).
     pub fn samples_per_axis(&self, height: u32) -> u32 {
         self.supersample
             .unwrap_or(if height <= 600 { 3 } else { 2 })
             .clamp(1, 8)
+            .min((MAX_SAMPLES_SIDE / height.max(1)).max(1))
     }
 }
 
@@ -173,7 +178,7 @@ pub fn render_view(
         "surface attributes must cover every vertex"
     );
     let (w, h) = (camera.width, camera.height);
-    let ss = options.samples_per_axis(h);
+    let ss = options.samples_per_axis(h.max(w));
     let (sw, sh) = (w * ss, h * ss);
     let cam = Camera::new(
         camera.target,

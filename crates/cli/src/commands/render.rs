@@ -77,9 +77,9 @@ impl LookArgs {
 
     pub fn check(&self) -> Result<()> {
         if let Some(s) = self.size
-            && !(32..=8192).contains(&s)
+            && !(32..=4096).contains(&s)
         {
-            return Err(bad_input(format!("--size {s}: use 32 to 8192 pixels")));
+            return Err(bad_input(format!("--size {s}: use 32 to 4096 pixels")));
         }
         if let Some(n) = self.supersample
             && !(1..=8).contains(&n)
