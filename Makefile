@@ -42,13 +42,13 @@ test-deps:
 	    if [ "$$(id -u)" = 0 ] || [ -n "$$VIRTUAL_ENV" ]; then python3 -m pip install -q $$p; \
 	    else echo "python package $$p missing: its tests will be skipped"; fi; }; \
 	done
-	@# The report's browser test drives the system Chromium through playwright-core (no browser
-	@# download); it is skipped with a note when this cannot be installed.
-	@if [ ! -d crates/report/tests/browser/node_modules/playwright-core ]; then \
+	@# Tests drive the system Chromium through playwright-core (no browser download) and run the
+	@# Khronos glTF validator; they are skipped with a note when these cannot be installed.
+	@if [ ! -d tools/js/node_modules/playwright-core ] || [ ! -d tools/js/node_modules/gltf-validator ]; then \
 	  if command -v npm >/dev/null 2>&1; then \
-	    (cd crates/report/tests/browser && npm install --no-audit --no-fund --silent) \
-	      || echo "playwright-core not installed: the report's browser test will be skipped"; \
-	  else echo "npm missing: the report's browser test will be skipped"; fi; \
+	    (cd tools/js && npm install --no-audit --no-fund --silent) \
+	      || echo "tools/js not installed: the browser and glTF-validator tests will be skipped"; \
+	  else echo "npm missing: the browser and glTF-validator tests will be skipped"; fi; \
 	fi
 
 test: test-deps

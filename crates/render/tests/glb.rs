@@ -123,6 +123,40 @@ fn clusters_style_colours_follow_the_clusters() {
     assert_eq!(st.style, Style::Clusters);
 }
 
+#[test]
+fn khronos_validator_finds_no_issues() {
+    let tools = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tools/js");
+    if Command::new("node").arg("--version").output().is_err()
+        || !tools.join("node_modules/gltf-validator").exists()
+    {
+        eprintln!(
+            "skipped: node or gltf-validator missing in {} (run make test-deps)",
+            tools.display()
+        );
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    for (k, style) in [(3, Style::Heat), (4, Style::Grip)] {
+        let (_, _, _, _, bytes) = export(k, style);
+        let file = dir.path().join(format!("{}.glb", style.name()));
+        std::fs::write(&file, &bytes).unwrap();
+        let out = Command::new("node")
+            .arg(tools.join("validate_gltf.mjs"))
+            .arg(&file)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let r: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(r["errors"], 0, "{r}");
+        assert_eq!(r["warnings"], 0, "{r}");
+        assert_eq!(r["infos"], 0, "{r}");
+    }
+}
+
 fn blender() -> Option<std::path::PathBuf> {
     let out = Command::new("blender").arg("--version").output().ok()?;
     out.status.success().then(|| "blender".into())

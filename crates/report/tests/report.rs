@@ -172,7 +172,7 @@ fn browser_tools() -> Result<std::path::PathBuf, String> {
     if Command::new("node").arg("--version").output().is_err() {
         return Err("node not installed".into());
     }
-    let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/browser");
+    let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tools/js");
     if !dir.join("node_modules/playwright-core").exists() {
         return Err(format!(
             "playwright-core missing in {} (run make test-deps)",
@@ -197,7 +197,7 @@ fn report_opens_in_headless_chromium_without_errors_or_network() {
     std::fs::write(&file, &html).unwrap();
     let shot = tmp.path().join("shot.png");
     let out = Command::new("node")
-        .arg(dir.join("check.mjs"))
+        .arg(dir.join("check_report.mjs"))
         .arg(&file)
         .arg(&shot)
         .output()
