@@ -1,4 +1,4 @@
-//! Saliency into k material clusters, the grouping every output shares (papers sections 7.1 to
+//! Saliency into k material clusters, the grouping every output shares (paper sections 7.1 to
 //! 7.3: "the saliency values are discretized into a fixed number of clusters").
 //!
 //! Stages: exact 1-D k-means over the vertex values weighted by vertex area (so a densely
