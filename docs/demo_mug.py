@@ -12,9 +12,9 @@ out = sys.argv[1] if len(sys.argv) > 1 else "."
 seg = 96
 # Lathe profile (radius, height), outside bottom edge -> outer wall -> rim -> inner wall -> inner base.
 profile = [(0.0, 0.0), (36.0, 0.0), (39.0, 1.5), (40.0, 5.0)]
-profile += [(40.0, 5.0 + 85.0 * i / 12) for i in range(1, 13)]
+profile += [(40.0, 5.0 + 85.0 * i / 40) for i in range(1, 41)]
 profile += [(39.0, 91.5), (37.5, 92.0), (36.0, 91.0)]
-profile += [(36.0, 90.0 - 84.0 * i / 10) for i in range(1, 11)]
+profile += [(36.0, 90.0 - 84.0 * i / 30) for i in range(1, 31)]
 profile += [(33.0, 5.5), (0.0, 5.5)]
 v, f = [], []
 for k, (r, y) in enumerate(profile):

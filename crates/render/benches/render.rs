@@ -46,7 +46,7 @@ fn saliency(m: &Mesh) -> Vec<f32> {
 }
 
 /// Everything from per-vertex values to the image: style, shading normals, framing, drawing.
-#[divan::bench(args = [Style::Heat, Style::Grip])]
+#[divan::bench(args = [Style::Heat, Style::Grip], sample_count = 30)]
 fn mesh_100k_at_1024_end_to_end(b: divan::Bencher, style: Style) {
     let m = sphere();
     assert!(m.positions.len() >= 100_000);
@@ -67,7 +67,7 @@ fn mesh_100k_at_1024_end_to_end(b: divan::Bencher, style: Style) {
 }
 
 /// One 1024 x 1024 view of a prepared mesh and surface, by antialiasing factor.
-#[divan::bench(args = [1, 2, 3])]
+#[divan::bench(args = [1, 2, 3], sample_count = 30)]
 fn mesh_100k_view_1024(b: divan::Bencher, supersample: u32) {
     let m = sphere();
     let s = saliency(&m);
