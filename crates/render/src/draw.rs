@@ -23,6 +23,9 @@ pub struct Geometry<'a> {
     pub corner_normals: Vec<[Vec3; 3]>,
     /// Bounding-box diagonal in mm.
     pub diagonal: f32,
+    /// Every component is closed, consistently wound and outward, so no back face can ever be
+    /// seen: views rasterize only the faces turned towards the camera (about half).
+    pub closed_outward: bool,
 }
 
 impl<'a> Geometry<'a> {
@@ -52,8 +55,23 @@ impl<'a> Geometry<'a> {
             face_normals,
             corner_normals,
             diagonal: mesh::bounding_box(&mesh.positions).diagonal(),
+            closed_outward: closed_outward(mesh),
         }
     }
+}
+
+/// True when every component is closed (two faces on every edge, wound consistently) and
+/// encloses a positive volume.
+fn closed_outward(mesh: &Mesh) -> bool {
+    let edges = mesh::topology::Edges::build(&mesh.faces);
+    if (0..edges.len()).any(|e| edges.is_degenerate(e) || !edges.is_consistent(&mesh.faces, e)) {
+        return false;
+    }
+    let components = mesh::components::connected_components(&mesh.faces, &edges);
+    components
+        .faces()
+        .iter()
+        .all(|f| mesh::volume::signed_volume_of(mesh, f) > 0.0)
 }
 
 /// A directional light fixed to the camera.
@@ -191,7 +209,23 @@ pub fn render_view(
 
     // Stage 1-2: project and rasterize at the sample resolution.
     let screen: Vec<Vec3> = mesh.positions.par_iter().map(|&p| cam.project(p)).collect();
-    let z = rasterize(&screen, &mesh.faces, sw, sh);
+    let z = if geometry.closed_outward {
+        // Back faces of closed outward surfaces are always hidden: draw the front faces only
+        // and map the buffer back to mesh face numbers.
+        let front: Vec<u32> = (0..mesh.faces.len() as u32)
+            .filter(|&f| geometry.face_normals[f as usize].dot(cam.eye_dir) > 0.0)
+            .collect();
+        let faces: Vec<[u32; 3]> = front.iter().map(|&f| mesh.faces[f as usize]).collect();
+        let mut z = rasterize(&screen, &faces, sw, sh);
+        z.face.par_iter_mut().for_each(|f| {
+            if *f != NO_FACE {
+                *f = front[*f as usize];
+            }
+        });
+        z
+    } else {
+        rasterize(&screen, &mesh.faces, sw, sh)
+    };
 
     // Stage 3: outline samples.
     let outline = if options.edges.outline {

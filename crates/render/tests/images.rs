@@ -358,3 +358,25 @@ fn thumbnails_show_the_mesh_in_its_colours() {
     let grey = thumbnail(&mug, None, ViewSpec::Named(View::Front), Frame::Y_UP, 96);
     assert!(!grey.is_uniform());
 }
+
+#[test]
+fn culling_back_faces_of_closed_outward_meshes_changes_no_pixel() {
+    let mut mug = common::mug();
+    mesh::repair::orient_outward(&mut mug);
+    let g = Geometry::new(&mug, 40.0);
+    assert!(g.closed_outward);
+    let mut uncull = g.clone();
+    uncull.closed_outward = false;
+    let st = styled(&mug, Style::Heat);
+    let opts = figure(&[View::Front, View::ThreeQuarter, View::Top], 200);
+    let a = render_figure(&g, &st.surface, Some(&st.legend), &opts);
+    let b = render_figure(&uncull, &st.surface, Some(&st.legend), &opts);
+    assert_eq!(count_differing_pixels(&a, &b, 0), Some((0, 0)));
+    // Inside out, or open, nothing is culled.
+    let mut inverted = mug.clone();
+    inverted.flip();
+    assert!(!Geometry::new(&inverted, 40.0).closed_outward);
+    let mut open = mug.clone();
+    open.faces.pop();
+    assert!(!Geometry::new(&open, 40.0).closed_outward);
+}
