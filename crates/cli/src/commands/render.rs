@@ -45,10 +45,11 @@ pub struct LookArgs {
     #[arg(long, value_name = "FILE")]
     pub saliency: PathBuf,
     /// Views, comma-separated: front, back, left, right, top, bottom, three-quarter, or AZ:EL
-    /// (degrees round from the front towards the right, and above the horizon).
+    /// (degrees round from the front towards the right, and above the horizon). Default
+    /// front,three-quarter (report: front,back,three-quarter).
     #[arg(long, value_delimiter = ',', value_name = "VIEW")]
     pub view: Vec<ViewSpec>,
-    /// Height and width of each view in pixels.
+    /// Height and width of each view in pixels (32 to 4096). Default 800 (report: 520).
     #[arg(long, value_name = "PIXELS")]
     pub size: Option<u32>,
     /// Colour map: viridis (perceptually uniform, readable with colour-vision deficiency), jet
