@@ -10,7 +10,7 @@ SHARED_MESHES ?= $(abspath ../shared/meshes)
 TACTILE := target/release/tactile
 OUT ?= out
 
-APT_PACKAGES := prusa-slicer admesh librsvg2-bin chromium chromium-driver blender xvfb
+APT_PACKAGES := prusa-slicer admesh librsvg2-bin chromium chromium-driver blender python3-numpy xvfb nodejs
 PIP_PACKAGES := lib3mf
 
 .PHONY: all build demo test test-deps bench bench-peers lint data profiles clean
@@ -47,6 +47,14 @@ test-deps:
 	    if [ "$$(id -u)" = 0 ] || [ -n "$$VIRTUAL_ENV" ]; then python3 -m pip install -q $$p; \
 	    else echo "python package $$p missing: its tests will be skipped"; fi; }; \
 	done
+	@# Tests drive the system Chromium through playwright-core (no browser download) and run the
+	@# Khronos glTF validator; they are skipped with a note when these cannot be installed.
+	@if [ ! -d tools/js/node_modules/playwright-core ] || [ ! -d tools/js/node_modules/gltf-validator ]; then \
+	  if command -v npm >/dev/null 2>&1; then \
+	    (cd tools/js && npm install --no-audit --no-fund --silent) \
+	      || echo "tools/js not installed: the browser and glTF-validator tests will be skipped"; \
+	  else echo "npm missing: the browser and glTF-validator tests will be skipped"; fi; \
+	fi
 
 test: test-deps
 	TACTILE_SHARED_MESHES=$(SHARED_MESHES) $(CARGO) test --release --locked --workspace

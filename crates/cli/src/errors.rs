@@ -29,6 +29,8 @@ pub fn exit_code(err: &anyhow::Error) -> i32 {
             || c.is::<rankings::RankingsError>()
             || c.is::<saliency::SaliencyError>()
             || c.is::<saliency::ModelError>()
+            || c.is::<render::RenderError>()
+            || c.is::<report::ReportError>()
     });
     if input { 2 } else { 1 }
 }

@@ -44,6 +44,11 @@ enum Command {
     /// Multi-material print from per-vertex saliency: softer material where the hand grasps;
     /// writes a 3MF, one STL per part and report.json into DIR.
     Print(commands::print::Args),
+    /// Draw the saliency map or a rendering suggestion (heat, clusters, wear, grip) to PNG, or
+    /// export it as PLY with vertex colours or binary glTF with a material per cluster.
+    Render(commands::render::Args),
+    /// Write the material-suggestion report: one self-contained HTML file.
+    Report(commands::report::Args),
 }
 
 fn main() {
@@ -57,6 +62,8 @@ fn main() {
         Command::Saliency(a) => commands::saliency::run(a, &ui),
         Command::Views(a) => commands::views::run(a, &ui),
         Command::Print(a) => commands::print::run(a, &ui),
+        Command::Render(a) => commands::render::run(a, &ui),
+        Command::Report(a) => commands::report::run(a, &ui),
     };
     if let Err(err) = result {
         eprintln!("error: {err:#}");

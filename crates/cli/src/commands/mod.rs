@@ -1,7 +1,9 @@
 pub mod info;
 pub mod papercraft;
 pub mod print;
+pub mod render;
 pub mod repair;
+pub mod report;
 pub mod saliency;
 pub mod train;
 pub mod views;
