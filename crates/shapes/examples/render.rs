@@ -126,7 +126,12 @@ fn render(shape: &Shape, eye: Vec3, color: &str) -> Vec<[u8; 3]> {
     let normals = mesh::normals::face_normals(m);
     let light = (cam.eye_dir + cam.up * 0.6 + cam.right * 0.3).normalize();
     let parts = shape.vertex_part();
-    let latent = Modality::from_name(color).and_then(|md| shape.latent(md));
+    // `latent`: the family's first modality.
+    let latent = if color == "latent" {
+        Some(shape.latent[0].1.as_slice())
+    } else {
+        Modality::from_name(color).and_then(|md| shape.latent(md))
+    };
     z.face
         .iter()
         .enumerate()

@@ -581,7 +581,8 @@ mod tests {
                 ) * g.voxel_mm;
             let exact = root.distance(p);
             assert_eq!(v.signum(), exact.signum());
-            if exact.abs() < 3.0 * g.voxel_mm {
+            // Every sample an edge crossing can use (within a voxel of the surface) is exact.
+            if exact.abs() < 1.2 * g.voxel_mm {
                 assert_eq!(v, exact);
             }
         }

@@ -140,11 +140,6 @@ pub fn bezier3(p0: Vec3, p1: Vec3, p2: Vec3, p3: Vec3, n: usize) -> Vec<Vec3> {
         .collect()
 }
 
-/// The rotation taking +z to `dir`.
-pub fn z_to(dir: Vec3) -> glam::Quat {
-    glam::Quat::from_rotation_arc(Vec3::Z, dir.normalize())
-}
-
 /// Radius of an outline at height `z` (linear between its points).
 pub fn radius_at(outline: &[Vec2], z: f32) -> f32 {
     for w in outline.windows(2) {

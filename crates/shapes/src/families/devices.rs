@@ -559,7 +559,7 @@ pub fn watch(d: &mut Draw) -> Blueprint {
         }
     }
     let cr = d.range("crown_radius_mm", 2.3, 3.2);
-    let case_edge = if round_case { rc } else { rc };
+    let case_edge = rc;
     nodes.push(cylinder(
         v3(case_edge - 1.0, 0.0, 0.0),
         v3(case_edge + 3.5, 0.0, 0.0),
@@ -582,10 +582,9 @@ pub fn watch(d: &mut Draw) -> Blueprint {
     }
     let style = d.pick("strap_style", 3); // loop, open loop, flat
     let z_under = -tc * 0.5 + 1.0;
-    let strap_center;
     if style < 2 {
         let rr = d.range("wrist_radius_mm", 27.0, 35.0);
-        strap_center = v3(0.0, 0.0, z_under - rr);
+        let strap_center = v3(0.0, 0.0, z_under - rr);
         let ring = lathe(
             rounded_rect(th, ws, th * 0.45)
                 .into_iter()
@@ -621,7 +620,6 @@ pub fn watch(d: &mut Draw) -> Blueprint {
             ));
         }
     } else {
-        strap_center = Vec3::ZERO;
         let l1 = d.range("strap_length_mm", 70.0, 110.0);
         let l2 = l1 * d.range("strap_ratio2", 0.75, 1.0);
         nodes.push(rbox(
@@ -662,7 +660,6 @@ pub fn watch(d: &mut Draw) -> Blueprint {
         },
     );
     p.base(buckle, Grasp, 0.18);
-    let _ = strap_center;
     // Press: the buttons on the side of the watch more than anything else.
     p.base(crown, Press, 0.95);
     p.base(pushers, Press, 0.86);
