@@ -29,6 +29,10 @@ enum Command {
     Info(commands::info::Args),
     /// Weld, drop degenerate and duplicate faces, orient consistently and outward; write OUT.
     Repair(commands::repair::Args),
+    /// Write one procedural object of a training family (parts as OBJ groups); --list lists them.
+    Shapes(commands::shapes::Args),
+    /// Make the simulated crowd's training data: rankings and meshes per modality.
+    Crowd(commands::crowd::Args),
 }
 
 fn main() {
@@ -37,6 +41,8 @@ fn main() {
     let result = match cli.command {
         Command::Info(a) => commands::info::run(a, &ui),
         Command::Repair(a) => commands::repair::run(a, &ui),
+        Command::Shapes(a) => commands::shapes::run(a, &ui),
+        Command::Crowd(a) => commands::crowd::run(a, &ui),
     };
     if let Err(err) = result {
         eprintln!("error: {err:#}");

@@ -2,7 +2,7 @@
 //! library): one row per member, three views per row, lit by the face normal and coloured by part
 //! or by a modality's latent saliency (jet).
 //!
-//! cargo run --release -p shapes --example render -- FAMILY|all [SEEDS] [parts|grasp|press|touch] [OUT.png]
+//! cargo run --release -p shapes --example render -- FAMILY|all [SEEDS] [parts|grasp|press|touch|latent] [OUT.png] [FIRST_SEED]
 
 use glam::Vec3;
 use shapes::{Family, Modality, Shape};
@@ -22,6 +22,7 @@ fn main() {
         .get(3)
         .cloned()
         .unwrap_or_else(|| format!("out/render_{which}_{color}.png"));
+    let first: u64 = args.get(4).and_then(|s| s.parse().ok()).unwrap_or(0);
     let families: Vec<Family> = if which == "all" {
         Family::ALL.to_vec()
     } else {
@@ -36,7 +37,7 @@ fn main() {
     let cols = views.len() as u32;
     let mut nrows = 0u32;
     for &f in &families {
-        for seed in 0..seeds {
+        for seed in first..first + seeds {
             let t = std::time::Instant::now();
             let shape = match shapes::generate(f, seed) {
                 Ok(s) => s,

@@ -87,11 +87,11 @@ impl Shape {
 pub enum ShapeError {
     #[error("unknown shape family `{0}`: `tactile shapes --list` prints the families")]
     UnknownFamily(String),
-    #[error("{family} seed {seed}: {source}")]
+    #[error("{family} seed {seed}: {error}")]
     Meshing {
         family: &'static str,
         seed: u64,
-        source: MeshingError,
+        error: MeshingError,
     },
 }
 
@@ -102,10 +102,10 @@ pub fn generate(family: Family, seed: u64) -> Result<Shape, ShapeError> {
     let mut bp = families::blueprint(family, &mut draw);
     bp.root = bp.root.prepare();
     let (mut mesh, stats) =
-        mesher::mesh_sdf(&bp.root, &bp.mesh).map_err(|source| ShapeError::Meshing {
+        mesher::mesh_sdf(&bp.root, &bp.mesh).map_err(|error| ShapeError::Meshing {
             family: family.name(),
             seed,
-            source,
+            error,
         })?;
     let labels: Vec<u32> = mesh
         .positions

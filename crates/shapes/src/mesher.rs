@@ -286,10 +286,12 @@ pub fn resolve_ambiguous_faces(grid: &mut Grid) -> usize {
         }
     }
     let mut flips = 0;
-    for _pass in 0..16 {
+    // A sample is flipped at most once, so fixes cannot undo each other.
+    let mut done: std::collections::HashSet<usize> = std::collections::HashSet::new();
+    for _pass in 0..64 {
         let mut flipped: Vec<[usize; 3]> = Vec::new();
         for &[x, y, z] in &todo {
-            flip_ambiguous_at(grid, x, y, z, &mut flipped);
+            flip_ambiguous_at(grid, x, y, z, &mut done, &mut flipped);
         }
         if flipped.is_empty() {
             break;
@@ -316,7 +318,14 @@ pub fn resolve_ambiguous_faces(grid: &mut Grid) -> usize {
 
 /// Checks the three faces whose lowest corner is (x, y, z) and flips one corner of each
 /// ambiguous one (see [`resolve_ambiguous_faces`]).
-fn flip_ambiguous_at(grid: &mut Grid, x: usize, y: usize, z: usize, flipped: &mut Vec<[usize; 3]>) {
+fn flip_ambiguous_at(
+    grid: &mut Grid,
+    x: usize,
+    y: usize,
+    z: usize,
+    done: &mut std::collections::HashSet<usize>,
+    flipped: &mut Vec<[usize; 3]>,
+) {
     let [nx, ny, nz] = grid.dims.map(|d| d as usize);
     let idx = |x: usize, y: usize, z: usize| x + nx * (y + ny * z);
     let faces: [([usize; 3], [usize; 3], [usize; 3]); 3] = [
@@ -338,9 +347,13 @@ fn flip_ambiguous_at(grid: &mut Grid, x: usize, y: usize, z: usize, flipped: &mu
         let c = corners.map(|q| idx(q[0], q[1], q[2]));
         let neg = c.map(|i| grid.values[i] < 0.0);
         if neg[0] != neg[1] && neg[1] != neg[2] && neg[2] != neg[3] {
-            let k = (0..4)
+            let Some(k) = (0..4)
+                .filter(|&k| !done.contains(&c[k]))
                 .min_by(|&a, &b| grid.values[c[a]].abs().total_cmp(&grid.values[c[b]].abs()))
-                .unwrap();
+            else {
+                continue;
+            };
+            done.insert(c[k]);
             // A quarter of the distance on the other side: small, but never exactly zero, so
             // no two surface-nets vertices land on the same point.
             let v = grid.values[c[k]];

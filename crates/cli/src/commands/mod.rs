@@ -1,2 +1,4 @@
+pub mod crowd;
 pub mod info;
 pub mod repair;
+pub mod shapes;

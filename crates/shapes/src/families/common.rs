@@ -82,23 +82,6 @@ pub fn close_on_axis(mut outline: Vec<Vec2>) -> Vec<Vec2> {
     outline
 }
 
-/// Offsets an outline inwards by `d` (along the normals of its segments; good for smooth
-/// profiles), keeping points on the axis side of zero.
-pub fn inset(outline: &[Vec2], d: f32) -> Vec<Vec2> {
-    let n = outline.len();
-    (0..n)
-        .map(|i| {
-            let a = outline[i.saturating_sub(1)];
-            let b = outline[(i + 1).min(n - 1)];
-            let t = (b - a).normalize_or_zero();
-            // The outline runs outwards along the bottom and up the side: inward is to the left.
-            let normal = Vec2::new(-t.y, t.x);
-            let p = outline[i] + normal * d;
-            Vec2::new(p.x.max(0.0), p.y)
-        })
-        .collect()
-}
-
 /// A rectangle `w` x `h` centred on the origin with corners rounded by `r`, as a polygon.
 pub fn rounded_rect(w: f32, h: f32, r: f32) -> Vec<Vec2> {
     let r = r.min(0.5 * w.min(h) - 1e-3).max(0.0);
@@ -186,10 +169,13 @@ pub struct Vessel {
 pub fn open_vessel(outline: &[Vec2], wall: f32, attach: Vec<Node>, blend: f32, v: Vessel) -> Node {
     let top = *outline.last().unwrap();
     let solid = lathe(close_on_axis(outline.to_vec()), v.body);
-    let mut inner = inset(outline, wall);
-    let top_inner = inner.last().unwrap().x;
-    inner.push(Vec2::new(top_inner, top.y + 50.0));
-    let cavity = lathe(close_on_axis(inner), v.interior);
+    // The cavity is the solid eroded by the wall thickness (its distance plus `wall`), which
+    // keeps the wall exactly `wall` thick wherever the profile curves; the profile is first
+    // extended past the top along its last segment so the cavity opens upwards.
+    let prev = outline[outline.len() - 2];
+    let mut extended = outline.to_vec();
+    extended.push(top + (top - prev).normalize_or_zero() * 60.0);
+    let cavity = lathe(close_on_axis(extended), v.interior).round(-wall);
     let rim = torus(
         Vec3::new(0.0, 0.0, top.y),
         top.x - wall * 0.5,

@@ -599,7 +599,9 @@ pub fn trophy(d: &mut Draw) -> Blueprint {
         ));
     }
     let step_h = d.range("step_mm", 0.0, 15.0);
+    let mut z0 = base_h;
     if step_h > 4.0 {
+        z0 += step_h;
         nodes.push(cylinder(
             v3(0.0, 0.0, base_h - 1.0),
             v3(0.0, 0.0, base_h + step_h),
@@ -608,7 +610,6 @@ pub fn trophy(d: &mut Draw) -> Blueprint {
             stand,
         ));
     }
-    let z0 = base_h + step_h.max(0.0);
     let stem_h = d.range("stem_mm", 30.0, 80.0);
     let stem_r = d.range("stem_radius_mm", 6.0, 11.0);
     let stem_node = smooth(
@@ -676,7 +677,7 @@ pub fn trophy(d: &mut Draw) -> Blueprint {
     );
     p.base(stem, Grasp, 0.68);
     p.base(body, Grasp, 0.35);
-    let voxel = (wall / 3.2).clamp(0.9, 1.3);
+    let voxel = (wall / 3.0).clamp(1.0, 1.5);
     p.finish_with(root, mesh_options(voxel, 7000), move |q, part| {
         if part == stand && q.z < 0.8 {
             bottom

@@ -1,0 +1,257 @@
+//! The worker model: how one person answers "which of these two vertices is more likely to be
+//! grasped (pressed, touched), or are they the same?" (paper section 3, figure 2).
+//!
+//! A worker perceives each vertex's latent saliency with Gaussian noise (`noise`, the standard
+//! deviation, in saliency units) and answers `same` when the two perceived values differ by less
+//! than their `same_threshold`; otherwise the vertex perceived higher. Careless workers click at
+//! random on HIT images, where they cannot tell control images from the rest, but pay attention
+//! on the qualification test, which is announced as a test; spammers click at random everywhere.
+//! Other tools (issue 9's HIT ingest) reuse this module to answer real HIT files.
+
+use rand::{Rng, RngExt};
+use rand_distr::{Distribution, Normal};
+use serde::Serialize;
+
+/// How a worker behaves.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum WorkerKind {
+    /// Answers from perception every time.
+    Diligent,
+    /// Attentive on the qualification test, random on HIT images (including the hidden controls).
+    Careless,
+    /// Random on everything, the qualification test included.
+    Spammer,
+}
+
+/// One worker.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Worker {
+    /// Written as the `worker` field of every comparison this worker answers.
+    pub id: String,
+    pub kind: WorkerKind,
+    /// Standard deviation of the perception noise on each vertex's saliency (saliency in [0, 1]).
+    pub noise: f32,
+    /// Perceived differences below this are answered `same`.
+    pub same_threshold: f32,
+}
+
+/// One answer: vertex A is more salient, vertex B is, or they are the same.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Answer {
+    A,
+    B,
+    Same,
+}
+
+impl Answer {
+    /// As a rankings comparison between vertices `a` and `b`: `(more, less, relation)`, with the
+    /// more salient vertex first for `more` (the rankings format's convention).
+    pub fn to_pair(self, a: u32, b: u32) -> (u32, u32, rankings::Relation) {
+        match self {
+            Answer::A => (a, b, rankings::Relation::More),
+            Answer::B => (b, a, rankings::Relation::More),
+            Answer::Same => (a, b, rankings::Relation::Same),
+        }
+    }
+}
+
+/// Where an answer is given: careless workers behave differently on each.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Setting {
+    /// The qualification test before any HIT (announced as a test).
+    Qualification,
+    /// An image in a HIT (controls are hidden among the others), or a pair in the selection tool.
+    Task,
+}
+
+/// The answer of a noiseless observer: `same` below `same_threshold`, else the higher vertex.
+pub fn truth(latent_a: f32, latent_b: f32, same_threshold: f32) -> Answer {
+    let d = latent_a - latent_b;
+    if d.abs() < same_threshold {
+        Answer::Same
+    } else if d > 0.0 {
+        Answer::A
+    } else {
+        Answer::B
+    }
+}
+
+/// A uniformly random click among A, B and same.
+pub fn random_answer(rng: &mut impl Rng) -> Answer {
+    match rng.random_range(0..3) {
+        0 => Answer::A,
+        1 => Answer::B,
+        _ => Answer::Same,
+    }
+}
+
+/// `worker`'s answer on a HIT image or in the tool, given the two vertices' latent saliency.
+pub fn answer(worker: &Worker, latent_a: f32, latent_b: f32, rng: &mut impl Rng) -> Answer {
+    answer_in(worker, Setting::Task, latent_a, latent_b, rng)
+}
+
+/// `worker`'s answer in a given setting.
+pub fn answer_in(
+    worker: &Worker,
+    setting: Setting,
+    latent_a: f32,
+    latent_b: f32,
+    rng: &mut impl Rng,
+) -> Answer {
+    let attentive = match (worker.kind, setting) {
+        (WorkerKind::Diligent, _) => true,
+        (WorkerKind::Careless, Setting::Qualification) => true,
+        (WorkerKind::Careless, Setting::Task) => false,
+        (WorkerKind::Spammer, _) => false,
+    };
+    if !attentive {
+        return random_answer(rng);
+    }
+    let n = Normal::new(0.0f32, worker.noise.max(0.0)).expect("finite noise");
+    let pa = latent_a + n.sample(rng);
+    let pb = latent_b + n.sample(rng);
+    truth(pa, pb, worker.same_threshold)
+}
+
+/// Ranges the population is drawn from.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PopulationOptions {
+    /// How many people take the qualification test. Default 130 (the paper had 118 workers).
+    pub applicants: usize,
+    /// Share of applicants who click at random everywhere. Default 0.15.
+    pub spammer_share: f64,
+    /// Share of the other applicants who click at random on HIT images. Default 0.085, which
+    /// gives about the paper's 8.6 % of HITs rejected.
+    pub careless_share: f64,
+    /// Perception noise of crowd workers, drawn uniformly in this range. Default 0.03 to 0.07.
+    pub noise: (f32, f32),
+    /// `same` thresholds of crowd workers, uniformly in this range. Default 0.04 to 0.09.
+    pub same_threshold: (f32, f32),
+    /// How many people use the selection tool (all diligent and trained). Default 30 (the paper).
+    pub tool_users: usize,
+    /// Perception noise of tool users. Default 0.02 to 0.045.
+    pub tool_noise: (f32, f32),
+    /// `same` thresholds of tool users. Default 0.04 to 0.08.
+    pub tool_same_threshold: (f32, f32),
+}
+
+impl Default for PopulationOptions {
+    fn default() -> Self {
+        PopulationOptions {
+            applicants: 130,
+            spammer_share: 0.15,
+            careless_share: 0.085,
+            noise: (0.03, 0.07),
+            same_threshold: (0.04, 0.09),
+            tool_users: 30,
+            tool_noise: (0.02, 0.045),
+            tool_same_threshold: (0.04, 0.08),
+        }
+    }
+}
+
+fn uniform(rng: &mut impl Rng, (lo, hi): (f32, f32)) -> f32 {
+    if hi > lo {
+        lo + (hi - lo) * rng.random::<f32>()
+    } else {
+        lo
+    }
+}
+
+/// The crowd applicants (`w000`, `w001`, ...), kinds and perception drawn from `options`.
+pub fn recruit(options: &PopulationOptions, rng: &mut impl Rng) -> Vec<Worker> {
+    (0..options.applicants)
+        .map(|i| {
+            let kind = if rng.random_bool(options.spammer_share.clamp(0.0, 1.0)) {
+                WorkerKind::Spammer
+            } else if rng.random_bool(options.careless_share.clamp(0.0, 1.0)) {
+                WorkerKind::Careless
+            } else {
+                WorkerKind::Diligent
+            };
+            Worker {
+                id: format!("w{i:03}"),
+                kind,
+                noise: uniform(rng, options.noise),
+                same_threshold: uniform(rng, options.same_threshold),
+            }
+        })
+        .collect()
+}
+
+/// The selection-tool users (`u00`, `u01`, ...), all diligent.
+pub fn recruit_tool_users(options: &PopulationOptions, rng: &mut impl Rng) -> Vec<Worker> {
+    (0..options.tool_users)
+        .map(|i| Worker {
+            id: format!("u{i:02}"),
+            kind: WorkerKind::Diligent,
+            noise: uniform(rng, options.tool_noise),
+            same_threshold: uniform(rng, options.tool_same_threshold),
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    fn worker(kind: WorkerKind) -> Worker {
+        Worker {
+            id: "w".into(),
+            kind,
+            noise: 0.05,
+            same_threshold: 0.06,
+        }
+    }
+
+    #[test]
+    fn diligent_workers_follow_the_latent_order_and_say_same_for_close_pairs() {
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let w = worker(WorkerKind::Diligent);
+        let n = 4000;
+        let clear = (0..n)
+            .filter(|_| answer(&w, 0.9, 0.3, &mut rng) == Answer::A)
+            .count();
+        assert!(clear > n * 99 / 100, "{clear}");
+        let same = (0..n)
+            .filter(|_| answer(&w, 0.5, 0.5, &mut rng) == Answer::Same)
+            .count();
+        // |N(0, 0.05 sqrt 2)| < 0.06 has probability 0.60.
+        assert!((same as f64 / n as f64 - 0.60).abs() < 0.04, "{same}");
+    }
+
+    #[test]
+    fn careless_workers_are_random_on_tasks_but_not_on_the_test() {
+        let mut rng = ChaCha8Rng::seed_from_u64(2);
+        let w = worker(WorkerKind::Careless);
+        let n = 6000;
+        let right = (0..n)
+            .filter(|_| answer(&w, 0.9, 0.1, &mut rng) == Answer::A)
+            .count();
+        assert!(
+            (right as f64 / n as f64 - 1.0 / 3.0).abs() < 0.03,
+            "{right}"
+        );
+        let test = (0..n)
+            .filter(|_| answer_in(&w, Setting::Qualification, 0.9, 0.1, &mut rng) == Answer::A)
+            .count();
+        assert!(test > n * 99 / 100);
+        let s = worker(WorkerKind::Spammer);
+        let test = (0..n)
+            .filter(|_| answer_in(&s, Setting::Qualification, 0.9, 0.1, &mut rng) == Answer::A)
+            .count();
+        assert!((test as f64 / n as f64 - 1.0 / 3.0).abs() < 0.03);
+    }
+
+    #[test]
+    fn answers_map_to_rankings_with_the_more_salient_vertex_first() {
+        use rankings::Relation;
+        assert_eq!(Answer::A.to_pair(3, 7), (3, 7, Relation::More));
+        assert_eq!(Answer::B.to_pair(3, 7), (7, 3, Relation::More));
+        assert_eq!(Answer::Same.to_pair(3, 7), (3, 7, Relation::Same));
+    }
+}
