@@ -57,9 +57,10 @@ lint:
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --workspace --all-targets --locked -- -D warnings
 
-# Regenerates the simulated-crowd training data (deterministic) under data/.
+# Regenerates the simulated-crowd training data (deterministic) under data/: per modality a
+# rankings file, its meshes and their latent saliency, and data/summary.json.
 data: build
-	@echo "data generation arrives with the shapes issue"
+	$(TACTILE) crowd --out data --seed 1 --force
 
 # Trains the default grasp, press and touch profiles from data/ (bit-for-bit reproducible).
 profiles: build

@@ -176,6 +176,7 @@ struct Built {
     mesh: mesh::Mesh,
     latent: Vec<f32>,
     area: Vec<f64>,
+    tool_weight: Vec<f64>,
     obj: Vec<u8>,
     csv: Vec<u8>,
 }
@@ -222,6 +223,7 @@ fn build_mesh(
             ));
         }
         let area = mesh::normals::vertex_areas(&m);
+        let tool_weight = crate::items::tool_weights(&area, &parts.vertex_part);
         return Ok(Built {
             record: MeshRecord {
                 path: path.clone(),
@@ -237,6 +239,7 @@ fn build_mesh(
             mesh: m,
             latent,
             area,
+            tool_weight,
             obj,
             csv: csv.into_bytes(),
         });
@@ -336,6 +339,7 @@ fn label_modality(
             mesh: &b.mesh,
             latent: &b.latent,
             vertex_area: &b.area,
+            tool_weight: &b.tool_weight,
         })
         .collect();
     let hit_target = ((target as f64) * options.hit_share.clamp(0.0, 1.0)).round() as usize;

@@ -2,7 +2,7 @@
 //! 24 images of which 4 are hidden controls; a HIT is accepted only when enough controls are
 //! answered right, and only accepted HITs' answers become data.
 
-use crate::items::{ImageOptions, Subject, image_pair};
+use crate::items::{ImageOptions, Subject, View, image_pair, render_views};
 use crate::worker::{Answer, Setting, Worker, WorkerKind, answer_in, truth};
 use rand::seq::SliceRandom;
 use rand::{Rng, RngExt};
@@ -25,6 +25,10 @@ pub struct HitOptions {
     /// Controls and qualification images show pairs whose latent saliency differs by at least
     /// this much (clear-cut answers, never `same`). Default 0.35.
     pub control_gap: f32,
+    /// Control images made once, from which every HIT draws its controls. Default 60.
+    pub control_pool: usize,
+    /// Views rendered per mesh, from which HIT images are drawn. Default 16.
+    pub views_per_mesh: usize,
     pub images: ImageOptions,
 }
 
@@ -37,6 +41,8 @@ impl Default for HitOptions {
             qualification_items: 5,
             qualification_to_pass: 4,
             control_gap: 0.35,
+            control_pool: 60,
+            views_per_mesh: 16,
             images: ImageOptions::default(),
         }
     }
@@ -108,12 +114,13 @@ pub enum CampaignError {
 /// Draws a clear-cut pair from the subjects (for controls and the qualification test).
 pub fn known_item(
     subjects: &[Subject],
+    views: &[Vec<View>],
     options: &HitOptions,
     rng: &mut impl Rng,
 ) -> Option<KnownItem> {
     for _ in 0..400 {
         let s = rng.random_range(0..subjects.len());
-        let Some((a, b)) = image_pair(&subjects[s], &options.images, rng) else {
+        let Some((a, b)) = image_pair(&subjects[s], &views[s], &options.images, rng) else {
             continue;
         };
         let l = subjects[s].latent;
@@ -133,13 +140,14 @@ pub fn known_item(
 /// Returns the indices of those who passed.
 pub fn qualify(
     subjects: &[Subject],
+    views: &[Vec<View>],
     workers: &[Worker],
     options: &HitOptions,
     rng: &mut impl Rng,
     report: &mut HitReport,
 ) -> Result<Vec<u32>, CampaignError> {
     let test: Vec<KnownItem> = (0..options.qualification_items)
-        .map(|_| known_item(subjects, options, rng))
+        .map(|_| known_item(subjects, views, options, rng))
         .collect::<Option<_>>()
         .ok_or(CampaignError::NoControls(
             options.qualification_items,
@@ -186,7 +194,20 @@ pub fn run_campaign(
         return Err(CampaignError::NoSubjects);
     }
     let mut report = HitReport::default();
-    let qualified = qualify(subjects, workers, options, rng, &mut report)?;
+    let views = render_views(
+        subjects,
+        options.views_per_mesh.max(1),
+        &options.images,
+        rng.random(),
+    );
+    let qualified = qualify(subjects, &views, workers, options, rng, &mut report)?;
+    let pool: Vec<KnownItem> = (0..options.control_pool.max(options.controls_per_hit))
+        .map(|_| known_item(subjects, &views, options, rng))
+        .collect::<Option<_>>()
+        .ok_or(CampaignError::NoControls(
+            options.control_pool,
+            options.control_gap,
+        ))?;
     let per_hit = options
         .images_per_hit
         .saturating_sub(options.controls_per_hit)
@@ -203,15 +224,18 @@ pub fn run_campaign(
         while images.len() < per_hit {
             let s = order[next % order.len()];
             next += 1;
-            if let Some((a, b)) = image_pair(&subjects[s as usize], &options.images, rng) {
+            if let Some((a, b)) = image_pair(
+                &subjects[s as usize],
+                &views[s as usize],
+                &options.images,
+                rng,
+            ) {
                 images.push((None, s, a, b));
             }
         }
-        for _ in 0..options.controls_per_hit {
-            let c = known_item(subjects, options, rng).ok_or(CampaignError::NoControls(
-                options.controls_per_hit,
-                options.control_gap,
-            ))?;
+        // Four distinct controls from the pool.
+        for i in rand::seq::index::sample(rng, pool.len(), options.controls_per_hit) {
+            let c = pool[i];
             images.push((Some(c.right), c.subject, c.a, c.b));
         }
         images.shuffle(rng);

@@ -16,8 +16,30 @@ use serde::Serialize;
 pub struct Subject<'a> {
     pub mesh: &'a Mesh,
     pub latent: &'a [f32],
-    /// Area around each vertex (a third of its faces' areas), mm².
+    /// Area around each vertex (a third of its faces' areas), mm²: how HIT images draw vertices.
     pub vertex_area: &'a [f64],
+    /// How the selection tool draws vertices: people clicking "over the whole mesh" pick out
+    /// small distinct parts (buttons, knobs) more often than their area alone would.
+    pub tool_weight: &'a [f64],
+}
+
+/// Tool weights: each vertex's area divided by the square root of its part's area, so a part's
+/// share of clicks grows with the square root of its area rather than with its area.
+pub fn tool_weights(vertex_area: &[f64], vertex_part: &[u32]) -> Vec<f64> {
+    let parts = vertex_part
+        .iter()
+        .map(|&p| p as usize + 1)
+        .max()
+        .unwrap_or(0);
+    let mut part_area = vec![0.0f64; parts];
+    for (a, &p) in vertex_area.iter().zip(vertex_part) {
+        part_area[p as usize] += a;
+    }
+    vertex_area
+        .iter()
+        .zip(vertex_part)
+        .map(|(a, &p)| a / part_area[p as usize].sqrt().max(1e-9))
+        .collect()
 }
 
 /// Settings of the rendered HIT images.
@@ -66,12 +88,16 @@ fn weighted(indices: &[u32], weights: &[f64], rng: &mut impl Rng) -> u32 {
     *indices.last().unwrap()
 }
 
-/// The vertices visible from a random direction, with their screen positions.
-pub fn visible_vertices(
-    subject: &Subject,
-    options: &ImageOptions,
-    rng: &mut impl Rng,
-) -> (Vec<u32>, Vec<Vec3>) {
+/// One rendered view of a mesh: the vertices visible in it and where they are on screen (px).
+#[derive(Clone, Debug, PartialEq)]
+pub struct View {
+    pub visible: Vec<u32>,
+    pub screen: Vec<glam::Vec2>,
+}
+
+/// Renders the mesh from a random direction (random screen up) and lists the visible vertices:
+/// those at most `depth_tolerance_pixels` behind the surface seen at their pixel.
+pub fn render_view(subject: &Subject, options: &ImageOptions, rng: &mut impl Rng) -> View {
     let m = subject.mesh;
     let b = mesh::bounding_box(&m.positions);
     let radius = b.size().length() * 0.5;
@@ -86,36 +112,66 @@ pub fn visible_vertices(
         options.pixels,
         0.05,
     );
-    let screen: Vec<Vec3> = m.positions.iter().map(|&p| cam.project(p)).collect();
-    let z = raster::rasterize(&screen, &m.faces, options.pixels, options.pixels);
+    let projected: Vec<Vec3> = m.positions.iter().map(|&p| cam.project(p)).collect();
+    let z = raster::rasterize(&projected, &m.faces, options.pixels, options.pixels);
     let tol = options.depth_tolerance_pixels * cam.mm_per_pixel();
     let visible: Vec<u32> = (0..m.positions.len() as u32)
         .filter(|&v| {
-            let s = screen[v as usize];
+            let s = projected[v as usize];
             z.depth_at(s.x, s.y).is_some_and(|d| s.z <= d + tol)
         })
         .collect();
-    (visible, screen)
+    let screen = visible
+        .iter()
+        .map(|&v| projected[v as usize].truncate())
+        .collect();
+    View { visible, screen }
 }
 
-/// Two vertices both visible in one random view, at least `min_pixels_apart` apart on screen,
-/// drawn by surface area; `None` when a view shows too little (tried again by the caller).
+/// `per_mesh` random views of every subject, rendered in parallel; each subject's views come
+/// from its own generator seeded by `seed` and its index, so the result does not depend on the
+/// thread count.
+pub fn render_views(
+    subjects: &[Subject],
+    per_mesh: usize,
+    options: &ImageOptions,
+    seed: u64,
+) -> Vec<Vec<View>> {
+    use rand::SeedableRng;
+    use rayon::prelude::*;
+    subjects
+        .par_iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(shapes::mix_seed(i as u64, seed));
+            (0..per_mesh)
+                .map(|_| render_view(s, options, &mut rng))
+                .collect()
+        })
+        .collect()
+}
+
+/// Two vertices both visible in one of `views`, at least `min_pixels_apart` apart on screen,
+/// drawn by surface area; `None` when the view drawn shows too little (the caller tries again).
 pub fn image_pair(
     subject: &Subject,
+    views: &[View],
     options: &ImageOptions,
     rng: &mut impl Rng,
 ) -> Option<(u32, u32)> {
-    let (visible, screen) = visible_vertices(subject, options, rng);
-    if visible.len() < 2 {
+    let view = &views[rng.random_range(0..views.len())];
+    if view.visible.len() < 2 {
         return None;
     }
-    let a = weighted(&visible, subject.vertex_area, rng);
+    let pick = |rng: &mut _| {
+        let v = weighted(&view.visible, subject.vertex_area, rng);
+        let i = view.visible.binary_search(&v).expect("drawn from the list");
+        (v, view.screen[i])
+    };
+    let (a, sa) = pick(rng);
     for _ in 0..20 {
-        let b = weighted(&visible, subject.vertex_area, rng);
-        let d = (screen[a as usize] - screen[b as usize])
-            .truncate()
-            .length();
-        if b != a && d >= options.min_pixels_apart {
+        let (b, sb) = pick(rng);
+        if b != a && sa.distance(sb) >= options.min_pixels_apart {
             return Some((a, b));
         }
     }

@@ -1,6 +1,7 @@
 //! The direct-selection tool (paper section 3, second method): a trained user turns the mesh in
 //! 3-D, clicks two vertices anywhere on it and keys in the answer. Users were asked to select
-//! vertices over the whole mesh, and their data was never rejected.
+//! vertices over the whole mesh, and their data was never rejected. Vertices are drawn by
+//! [`crate::items::Subject::tool_weight`] within regions spread over the surface.
 
 use crate::hit::Labelled;
 use crate::items::{Regions, Subject};
@@ -61,10 +62,10 @@ pub fn run_tool(
                 } else {
                     (ra + rng.random_range(1..k)) % k
                 };
-                let a = regions.draw(ra, subject.vertex_area, rng);
-                let mut b = regions.draw(rb, subject.vertex_area, rng);
+                let a = regions.draw(ra, subject.tool_weight, rng);
+                let mut b = regions.draw(rb, subject.tool_weight, rng);
                 if b == a {
-                    b = regions.draw((ra + 1) % k, subject.vertex_area, rng);
+                    b = regions.draw((ra + 1) % k, subject.tool_weight, rng);
                     if b == a {
                         continue;
                     }

@@ -120,18 +120,21 @@ pub fn answer_in(
 pub struct PopulationOptions {
     /// How many people take the qualification test. Default 130 (the paper had 118 workers).
     pub applicants: usize,
-    /// Share of applicants who click at random everywhere. Default 0.15.
+    /// Share of applicants who click at random everywhere (rounded to a whole number of people).
+    /// Default 0.15.
     pub spammer_share: f64,
-    /// Share of the other applicants who click at random on HIT images. Default 0.085, which
-    /// gives about the paper's 8.6 % of HITs rejected.
+    /// Share of the other applicants who click at random on HIT images (rounded to a whole
+    /// number). Default 0.095: with the controls catching 8 in 9 random HITs, about the paper's
+    /// 8.6 % of HITs are rejected.
     pub careless_share: f64,
-    /// Perception noise of crowd workers, drawn uniformly in this range. Default 0.03 to 0.07.
+    /// Perception noise of crowd workers, drawn uniformly in this range. Default 0.015 to 0.04.
     pub noise: (f32, f32),
-    /// `same` thresholds of crowd workers, uniformly in this range. Default 0.04 to 0.09.
+    /// `same` thresholds of crowd workers, uniformly in this range. Default 0.05 to 0.10: people
+    /// say `same` rather than guess when two points look alike.
     pub same_threshold: (f32, f32),
     /// How many people use the selection tool (all diligent and trained). Default 30 (the paper).
     pub tool_users: usize,
-    /// Perception noise of tool users. Default 0.02 to 0.045.
+    /// Perception noise of tool users. Default 0.01 to 0.025.
     pub tool_noise: (f32, f32),
     /// `same` thresholds of tool users. Default 0.04 to 0.08.
     pub tool_same_threshold: (f32, f32),
@@ -142,11 +145,11 @@ impl Default for PopulationOptions {
         PopulationOptions {
             applicants: 130,
             spammer_share: 0.15,
-            careless_share: 0.085,
-            noise: (0.03, 0.07),
-            same_threshold: (0.04, 0.09),
+            careless_share: 0.095,
+            noise: (0.015, 0.04),
+            same_threshold: (0.05, 0.10),
             tool_users: 30,
-            tool_noise: (0.02, 0.045),
+            tool_noise: (0.01, 0.025),
             tool_same_threshold: (0.04, 0.08),
         }
     }
@@ -160,23 +163,34 @@ fn uniform(rng: &mut impl Rng, (lo, hi): (f32, f32)) -> f32 {
     }
 }
 
-/// The crowd applicants (`w000`, `w001`, ...), kinds and perception drawn from `options`.
+/// The crowd applicants (`w000`, `w001`, ...): exactly the configured numbers of spammers and
+/// careless workers (rounded), in random positions, perception drawn from `options`.
 pub fn recruit(options: &PopulationOptions, rng: &mut impl Rng) -> Vec<Worker> {
-    (0..options.applicants)
+    use rand::seq::SliceRandom;
+    let n = options.applicants;
+    let spammers = ((n as f64) * options.spammer_share.clamp(0.0, 1.0)).round() as usize;
+    let careless =
+        (((n - spammers) as f64) * options.careless_share.clamp(0.0, 1.0)).round() as usize;
+    let mut kinds: Vec<WorkerKind> = (0..n)
         .map(|i| {
-            let kind = if rng.random_bool(options.spammer_share.clamp(0.0, 1.0)) {
+            if i < spammers {
                 WorkerKind::Spammer
-            } else if rng.random_bool(options.careless_share.clamp(0.0, 1.0)) {
+            } else if i < spammers + careless {
                 WorkerKind::Careless
             } else {
                 WorkerKind::Diligent
-            };
-            Worker {
-                id: format!("w{i:03}"),
-                kind,
-                noise: uniform(rng, options.noise),
-                same_threshold: uniform(rng, options.same_threshold),
             }
+        })
+        .collect();
+    kinds.shuffle(rng);
+    kinds
+        .into_iter()
+        .enumerate()
+        .map(|(i, kind)| Worker {
+            id: format!("w{i:03}"),
+            kind,
+            noise: uniform(rng, options.noise),
+            same_threshold: uniform(rng, options.same_threshold),
         })
         .collect()
 }

@@ -39,8 +39,8 @@ pub struct Args {
     /// Share of comparisons from crowd HITs (the rest from the selection tool).
     #[arg(long, default_value_t = 0.25)]
     pub hit_share: f64,
-    /// Share of qualified crowd workers who click at random on HITs.
-    #[arg(long, default_value_t = 0.085)]
+    /// Share of the non-spammer applicants who click at random on HITs.
+    #[arg(long, default_value_t = 0.095)]
     pub careless_share: f64,
     /// Share of applicants who click at random everywhere (stopped by the qualification test).
     #[arg(long, default_value_t = 0.15)]
@@ -95,19 +95,17 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
     }
     let out = &args.out;
     let names: Vec<&str> = options.comparisons.iter().map(|(m, _)| m.name()).collect();
-    if !args.force {
-        for existing in names
-            .iter()
-            .map(|n| out.join(n))
-            .chain([out.join("summary.json")])
-            .filter(|p| p.exists())
-        {
-            return Err(bad_input(format!(
-                "{} exists already: pass --force to replace the data in {}",
-                existing.display(),
-                out.display()
-            )));
-        }
+    let existing = names
+        .iter()
+        .map(|n| out.join(n))
+        .chain([out.join("summary.json")])
+        .find(|p| p.exists());
+    if let (false, Some(existing)) = (args.force, existing) {
+        return Err(bad_input(format!(
+            "{} exists already: pass --force to replace the data in {}",
+            existing.display(),
+            out.display()
+        )));
     }
     let bar = ui.progress();
     let data = crowd::simulate(&options, &bar)?;

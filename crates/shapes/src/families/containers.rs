@@ -390,11 +390,9 @@ pub fn pan(d: &mut Draw) -> Blueprint {
     let tilt = d.range("handle_tilt_deg", 3.0, 22.0).to_radians();
     let hw = d.range("handle_width_mm", 20.0, 32.0);
     let hth = d.range("handle_thickness_mm", 12.0, 20.0);
-    let attach = Vec3::new(
-        rt - t * 0.5 - 2.0,
-        0.0,
-        h * d.range("handle_height", 0.6, 0.95),
-    );
+    // The handle starts inside the wall at its height (a flared wall is narrower below the rim).
+    let hz = h * d.range("handle_height", 0.6, 0.95);
+    let attach = Vec3::new(radius_at(&outline, hz) - t * 0.5 - 2.0, 0.0, hz);
     let dir = Vec3::new(tilt.cos(), 0.0, tilt.sin());
     let mut handle_node = rbox(
         Vec3::ZERO,

@@ -399,6 +399,14 @@ pub fn rabbit(d: &mut Draw) -> Blueprint {
     let head_c = v3(1.6 * s, 0.0, z0 + 6.1 * s + lift);
     let hr = s * d.range("head_size", 1.0, 1.25);
     body.push(ellipsoid(head_c, v3(hr * 1.15, hr * 0.95, hr), head));
+    // The neck joins head and chest whatever the head's lift.
+    body.push(cone(
+        v3(0.9 * s, 0.0, z0 + 4.6 * s),
+        head_c - v3(0.1 * s, 0.0, 0.3 * hr),
+        0.9 * s,
+        0.7 * s,
+        torso,
+    ));
     for sy in [-1.0f32, 1.0] {
         body.push(sphere(
             head_c + v3(0.85 * hr, sy * 0.35 * s, -0.35 * s),

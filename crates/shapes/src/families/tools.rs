@@ -223,8 +223,8 @@ pub fn shovel(d: &mut Draw) -> Blueprint {
             )
         }
         1 => capsule(
-            v3(-gw * 0.55, 4.0, z_top + 20.0),
-            v3(gw * 0.55, 4.0, z_top + 20.0),
+            v3(-gw * 0.55, 4.0, z_top + rs * 0.4),
+            v3(gw * 0.55, 4.0, z_top + rs * 0.4),
             rs * 0.95,
             grip,
         ),
