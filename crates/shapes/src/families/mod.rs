@@ -9,9 +9,10 @@
 //!
 //! The watch is labelled for both grasp and press, as in the paper's figures 4 and 6.
 //!
-//! Frame: z up; objects that stand rest on z = 0; lying objects (tools, phone, laptop, controller,
-//! watch) lie on z = 0 with their long axis along x. Training data rotates every mesh at random,
-//! so the frame only matters for `tactile shapes` output and for the latent terms.
+//! Frame: z up, millimetres. Containers, fixtures, clocks, microwaves and statues stand on
+//! z = 0; tools and bottles stand along the z axis; the phone, controller, laptop and watch lie
+//! with their top face up. Training data rotates every mesh at random, so the frame only matters
+//! for `tactile shapes` output and for the latent terms, which are written in it.
 
 mod common;
 mod containers;
