@@ -16,7 +16,8 @@
 //!    canonical numbering (exact duplicates merged) keeps them apart. Specks (components other
 //!    than the largest) are dropped and counted.
 //! 5. Simplification with meshoptimizer to about `target_faces`, within `max_error_mm`; zero-area
-//!    faces the collapses leave are flipped away (`mesh::repair`).
+//!    faces the collapses leave are flipped away (`mesh::repair`); then every vertex is projected
+//!    onto the exact surface ([`project_to_surface`]), which removes surface nets' terraces.
 //! 6. Verification of the result: closed, manifold at every edge and vertex, consistently
 //!    oriented, one component, positive volume, no zero-area faces, no duplicate positions. A
 //!    simplification that breaks a check is retried with a larger face target, and a grid whose
@@ -420,6 +421,7 @@ pub fn mesh_sdf(root: &Node, options: &MeshOptions) -> Result<(Mesh, MeshStats),
                     ..Default::default()
                 },
             );
+            let simplified = project_to_surface(root, simplified, stats.voxel_mm);
             match verify(&simplified) {
                 Ok(()) => return Ok((simplified, stats)),
                 Err(e) => {
@@ -506,6 +508,69 @@ pub fn simplify(m: &Mesh, target_faces: usize, max_error_mm: f32) -> Mesh {
     };
     s.remove_unreferenced();
     s
+}
+
+/// Stage 5b: moves every vertex onto the exact surface (two Newton steps along the distance
+/// gradient, at most half a voxel in all), which removes the terraces and ripples surface nets
+/// leaves on gentle slopes. A vertex whose move would turn one of its faces over stays where it
+/// was.
+pub fn project_to_surface(root: &Node, mut m: Mesh, voxel_mm: f32) -> Mesh {
+    let eps = 0.05 * voxel_mm;
+    let gradient = |p: Vec3| {
+        let dx = Vec3::X * eps;
+        let dy = Vec3::Y * eps;
+        let dz = Vec3::Z * eps;
+        Vec3::new(
+            root.distance(p + dx) - root.distance(p - dx),
+            root.distance(p + dy) - root.distance(p - dy),
+            root.distance(p + dz) - root.distance(p - dz),
+        ) / (2.0 * eps)
+    };
+    let before = m.positions.clone();
+    let moved: Vec<Vec3> = before
+        .par_iter()
+        .map(|&p0| {
+            let mut p = p0;
+            for _ in 0..2 {
+                let g = gradient(p);
+                let len2 = g.length_squared();
+                if len2 < 1e-12 {
+                    break;
+                }
+                p -= g * (root.distance(p) / len2);
+            }
+            let step = p - p0;
+            let limit = 0.5 * voxel_mm;
+            if step.length() > limit {
+                p0 + step.normalize() * limit
+            } else {
+                p
+            }
+        })
+        .collect();
+    m.positions = moved;
+    // Undo moves that turn faces over (a sliver whose corners crossed).
+    let n0 = |f: &[u32; 3], pos: &[Vec3]| {
+        let [a, b, c] = f.map(|v| pos[v as usize]);
+        (b - a).cross(c - a)
+    };
+    for _ in 0..3 {
+        let mut reverted = false;
+        for f in &m.faces {
+            if n0(f, &before).dot(n0(f, &m.positions)) <= 0.0 {
+                for &v in f {
+                    if m.positions[v as usize] != before[v as usize] {
+                        m.positions[v as usize] = before[v as usize];
+                        reverted = true;
+                    }
+                }
+            }
+        }
+        if !reverted {
+            break;
+        }
+    }
+    m
 }
 
 /// Stage 6: every property a generated shape promises, or what is wrong.

@@ -302,7 +302,15 @@ impl Prim {
                 let q = p - *center;
                 Vec2::new(Vec2::new(q.x, q.y).length() - major, q.z).length() - minor
             }
-            Prim::Lathe(profile) => profile.distance(Vec2::new(Vec2::new(p.x, p.y).length(), p.z)),
+            Prim::Lathe(profile) => {
+                let q = Vec2::new(Vec2::new(p.x, p.y).length(), p.z);
+                match profile {
+                    // Edges on the axis are no surface once revolved: leave them out of the
+                    // distance (they still count for inside/outside).
+                    Profile::Polygon(v) => polygon_distance_off_axis(v, q),
+                    other => other.distance(q),
+                }
+            }
             Prim::Extrusion {
                 profile,
                 half_height,
@@ -422,6 +430,30 @@ fn polyline_distance(points: &[Vec2], p: Vec2) -> f32 {
         d2 = d2.min((q - e * t).length_squared());
     }
     d2.sqrt()
+}
+
+/// [`polygon_distance`] ignoring edges that lie on the line x = 0 (the axis of a lathe).
+fn polygon_distance_off_axis(v: &[Vec2], p: Vec2) -> f32 {
+    let n = v.len();
+    let mut d = f32::MAX;
+    let mut s = 1.0f32;
+    let mut j = n - 1;
+    for i in 0..n {
+        let e = v[j] - v[i];
+        let w = p - v[i];
+        if v[i].x.abs() > 1e-6 || v[j].x.abs() > 1e-6 {
+            let b = w - e * (w.dot(e) / e.dot(e).max(1e-12)).clamp(0.0, 1.0);
+            d = d.min(b.length_squared());
+        }
+        let c1 = p.y >= v[i].y;
+        let c2 = p.y < v[j].y;
+        let c3 = e.x * w.y > e.y * w.x;
+        if (c1 && c2 && c3) || (!c1 && !c2 && !c3) {
+            s = -s;
+        }
+        j = i;
+    }
+    s * d.sqrt()
 }
 
 fn polygon_distance(v: &[Vec2], p: Vec2) -> f32 {
@@ -763,13 +795,28 @@ mod tests {
         ];
         let lathe = Prim::Lathe(Profile::Polygon(square.clone()));
         assert!(close(lathe.distance(Vec3::new(0.0, 4.0, 2.0)), 0.0));
-        assert!(close(lathe.distance(Vec3::new(0.0, 1.0, 2.0)), -1.0));
+        assert!(close(lathe.distance(Vec3::new(0.0, 1.0, 2.0)), -2.0));
         let ex = Prim::Extrusion {
             profile: Profile::Polygon(square),
             half_height: 1.0,
             round: 0.0,
         };
         assert!(close(ex.distance(Vec3::new(2.0, 2.0, 3.0)), 2.0));
+    }
+
+    /// Regression: the closing edge along the axis made lathes look like they had a surface on
+    /// the axis, so an eroded lathe (a vessel's cavity) left a pin standing in the middle.
+    #[test]
+    fn lathes_have_no_surface_on_their_axis() {
+        let cup = Prim::Lathe(Profile::Polygon(vec![
+            Vec2::new(0.0, 0.0),
+            Vec2::new(30.0, 0.0),
+            Vec2::new(30.0, 50.0),
+            Vec2::new(0.0, 50.0),
+        ]));
+        assert!(close(cup.distance(Vec3::new(0.1, 0.0, 25.0)), -25.0));
+        let cavity = Node::leaf(cup, 0).round(-4.0);
+        assert!(cavity.distance(Vec3::new(0.1, 0.0, 25.0)) < -20.0);
     }
 
     #[test]

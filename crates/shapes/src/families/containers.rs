@@ -632,11 +632,10 @@ pub fn trophy(d: &mut Draw) -> Blueprint {
     let bowl_h = d.range("bowl_mm", 50.0, 95.0);
     let wall = d.range("wall_mm", 3.0, 4.5);
     let mut outline = vec![Vec2::new(0.0, 0.0)];
+    let shape = d.range("bowl_shape", 0.6, 1.0);
     for i in 1..=32 {
         let t = i as f32 / 32.0;
-        let s = (t * std::f32::consts::FRAC_PI_2)
-            .sin()
-            .powf(d.range("bowl_shape", 0.6, 1.0));
+        let s = (t * std::f32::consts::FRAC_PI_2).sin().powf(shape);
         outline.push(Vec2::new(rt * s, bowl_h * t * t * 0.5 + bowl_h * 0.5 * t));
         if i == 1 {
             outline[1].x = outline[1].x.max(stem_r);

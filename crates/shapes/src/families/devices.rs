@@ -401,6 +401,8 @@ pub fn alarm_clock(d: &mut Draw) -> Blueprint {
             0.5,
             display,
         ));
+        let leg_r = d.range("leg_radius_mm", 3.5, 6.0);
+        let knob_r = d.range("knob_radius_mm", 4.0, 7.0);
         let br = r * d.range("bell_ratio", 0.3, 0.42);
         let ang = d.range("bell_angle_deg", 30.0, 48.0).to_radians();
         for s in [-1.0f32, 1.0] {
@@ -411,12 +413,7 @@ pub fn alarm_clock(d: &mut Draw) -> Blueprint {
             );
             nodes.push(sphere(bc, br, bells));
             let foot = c + v3(s * r * 0.75, 0.0, -r * 0.6);
-            nodes.push(capsule(
-                foot,
-                v3(s * r * 0.85, 0.0, 3.0),
-                d.range("leg_radius_mm", 3.5, 6.0),
-                legs,
-            ));
+            nodes.push(capsule(foot, v3(s * r * 0.85, 0.0, 3.0), leg_r, legs));
         }
         let sr = d.range("snooze_radius_mm", 6.0, 10.0);
         nodes.push(cylinder(
@@ -430,7 +427,7 @@ pub fn alarm_clock(d: &mut Draw) -> Blueprint {
             nodes.push(cylinder(
                 c + v3(s * r * 0.35, dp * 0.5 - 3.0, -r * 0.2),
                 c + v3(s * r * 0.35, dp * 0.5 + 7.0, -r * 0.2),
-                d.range("knob_radius_mm", 4.0, 7.0),
+                knob_r,
                 1.2,
                 buttons,
             ));
