@@ -181,8 +181,9 @@ pub fn qualify(
 }
 
 /// Runs HITs until accepted HITs hold at least `target` answers. Images cycle over the subjects
-/// in a shuffled order so every mesh gets about the same number; each HIT goes to a random
-/// qualified worker.
+/// in a shuffled order so every mesh gets about the same number. HITs go to the qualified workers
+/// in turn (a fresh shuffled order each round), so every worker does about as many HITs and the
+/// share of HITs answered at random is the share of such workers among the qualified.
 pub fn run_campaign(
     subjects: &[Subject],
     workers: &[Worker],
@@ -215,6 +216,7 @@ pub fn run_campaign(
     let mut order: Vec<u32> = (0..subjects.len() as u32).collect();
     order.shuffle(rng);
     let mut next = 0usize;
+    let mut turn: Vec<u32> = Vec::new();
     let mut kept = Vec::new();
     let max_hits = 20 * target.div_ceil(per_hit) + 100;
     while kept.len() < target && report.hits_submitted < max_hits {
@@ -239,7 +241,11 @@ pub fn run_campaign(
             images.push((Some(c.right), c.subject, c.a, c.b));
         }
         images.shuffle(rng);
-        let wi = qualified[rng.random_range(0..qualified.len())];
+        if turn.is_empty() {
+            turn = qualified.clone();
+            turn.shuffle(rng);
+        }
+        let wi = turn.pop().expect("refilled");
         let w = &workers[wi as usize];
         let answers: Vec<Answer> = images
             .iter()
