@@ -100,9 +100,9 @@ fn rejection_rate_follows_the_careless_share_and_the_filters_work() {
         if careless == 0.0 {
             assert!(report.rejection_rate < 0.03);
         } else {
-            // Near the configured share of careless workers.
+            // Near the configured share of careless workers, of whom the controls catch 8 in 9.
             assert!(
-                (report.rejection_rate - careless).abs() < 0.05,
+                (report.rejection_rate - careless * 8.0 / 9.0).abs() < 0.04,
                 "{}",
                 report.rejection_rate
             );
