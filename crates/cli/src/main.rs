@@ -49,6 +49,10 @@ enum Command {
     Render(commands::render::Args),
     /// Write the material-suggestion report: one self-contained HTML file.
     Report(commands::report::Args),
+    /// Write one procedural object of a training family (parts as OBJ groups); --list lists them.
+    Shapes(commands::shapes::Args),
+    /// Make the simulated crowd's training data: rankings and meshes per modality.
+    Crowd(commands::crowd::Args),
 }
 
 fn main() {
@@ -64,6 +68,8 @@ fn main() {
         Command::Print(a) => commands::print::run(a, &ui),
         Command::Render(a) => commands::render::run(a, &ui),
         Command::Report(a) => commands::report::run(a, &ui),
+        Command::Shapes(a) => commands::shapes::run(a, &ui),
+        Command::Crowd(a) => commands::crowd::run(a, &ui),
     };
     if let Err(err) = result {
         eprintln!("error: {err:#}");

@@ -1,3 +1,4 @@
+pub mod crowd;
 pub mod info;
 pub mod papercraft;
 pub mod print;
@@ -5,5 +6,6 @@ pub mod render;
 pub mod repair;
 pub mod report;
 pub mod saliency;
+pub mod shapes;
 pub mod train;
 pub mod views;
