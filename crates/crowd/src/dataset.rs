@@ -36,8 +36,8 @@ pub struct DataOptions {
     /// Share of each modality's comparisons that come from crowd HITs; the rest from the
     /// selection tool. Default 0.25 (the paper: 4,200 of 17,400).
     pub hit_share: f64,
-    /// Rotate every mesh at random, so a model cannot learn the pose. Default true.
-    pub rotate: bool,
+    /// How each mesh is posed when written. Default [`Posing::Upright`].
+    pub posing: Posing,
     pub population: PopulationOptions,
     pub hits: HitOptions,
     pub tool: ToolOptions,
@@ -58,12 +58,29 @@ impl Default for DataOptions {
                 (Modality::Touch, 6),
             ],
             hit_share: 0.25,
-            rotate: true,
+            posing: Posing::Upright,
             population: PopulationOptions::default(),
             hits: HitOptions::default(),
             tool: ToolOptions::default(),
         }
     }
+}
+
+/// How the data set's meshes are posed. The crowd judges each shape upright (its latent
+/// saliency says the top of a mug handle beats its bottom), as the paper's people judged
+/// upright 3D Warehouse models, so a model can only learn such answers if it can find up again.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Posing {
+    /// Upright, in one of the two conventions real files use: +Z up (scanners, CAD) or +Y up
+    /// (modelling tools), chosen per mesh at random, and turned about up by a random angle. A
+    /// model trained on these learns shapes in the poses real meshes come in, and to find up
+    /// (`saliency::pose`).
+    Upright,
+    /// Exactly as generated: +Z up, no turn.
+    AsGenerated,
+    /// Turned at random altogether: no up survives (for models trained without up).
+    Random,
 }
 
 /// One mesh of the data set.
@@ -196,10 +213,21 @@ fn build_mesh(
         ChaCha8Rng::seed_from_u64(shapes::mix_seed(STREAM_ROTATION ^ stream, options.seed));
     // A rotation can (very rarely) round two vertices onto one point; draw again if so.
     for _ in 0..8 {
-        let rotation = if options.rotate {
-            shapes::random_rotation(&mut rng)
-        } else {
-            glam::Quat::IDENTITY
+        let rotation = match options.posing {
+            Posing::Random => shapes::random_rotation(&mut rng),
+            Posing::AsGenerated => glam::Quat::IDENTITY,
+            Posing::Upright => {
+                use rand::RngExt;
+                let yaw = glam::Quat::from_rotation_z(rng.random::<f32>() * std::f32::consts::TAU);
+                // +Z up becomes +Y up by a quarter turn about X.
+                let y_up = rng.random::<bool>();
+                let convention = if y_up {
+                    glam::Quat::from_rotation_x(-std::f32::consts::FRAC_PI_2)
+                } else {
+                    glam::Quat::IDENTITY
+                };
+                convention * yaw
+            }
         };
         let m = shape.rotated(rotation);
         let mut obj = Vec::new();

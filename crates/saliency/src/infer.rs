@@ -26,7 +26,7 @@ use crate::patches::{Grid, Sampler};
 use crate::rank::{Mapping, map_to_unit};
 use crate::views::{Frame, Viewpoint, viewpoints};
 use crate::visibility::{VertexViews, vertex_views};
-use glam::Quat;
+
 use mesh::Mesh;
 use progress::Progress;
 use raster::NO_FACE;
@@ -40,6 +40,9 @@ pub struct InferOptions {
     pub mapping: Mapping,
     /// Views a vertex must be seen in for full confidence (default 3).
     pub confident_views: u32,
+    /// Which axis of the mesh is up; `None` lets the model's pose mode choose
+    /// ([`crate::pose`]).
+    pub up: Option<crate::pose::Up>,
 }
 
 impl Default for InferOptions {
@@ -48,6 +51,7 @@ impl Default for InferOptions {
             blend: BlendOptions::default(),
             mapping: Mapping::default(),
             confident_views: 3,
+            up: None,
         }
     }
 }
@@ -87,7 +91,8 @@ pub fn vertex_saliency(
     model.check()?;
     let net = model.network();
     let frame = Frame::new(mesh, &model.views)?;
-    let vp = viewpoints(&model.views.directions, Quat::IDENTITY);
+    let (_, turn) = crate::views::up_rotation(mesh, &model.views, options.up);
+    let vp = viewpoints(&model.views.directions, turn);
     let views = render_views(mesh, &frame, &vp);
     let all: Vec<u32> = (0..mesh.positions.len() as u32).collect();
     let vv = vertex_views(mesh, &views, &all, &model.views);
@@ -268,12 +273,14 @@ pub struct ViewImage {
 pub fn view_images(
     mesh: &Mesh,
     model: &Model,
+    up: Option<crate::pose::Up>,
     progress: &dyn Progress,
 ) -> Result<Vec<ViewImage>, SaliencyError> {
     model.check()?;
     let net = model.network();
     let frame = Frame::new(mesh, &model.views)?;
-    let vp = viewpoints(&model.views.directions, Quat::IDENTITY);
+    let (_, turn) = crate::views::up_rotation(mesh, &model.views, up);
+    let vp = viewpoints(&model.views.directions, turn);
     let views = render_views(mesh, &frame, &vp);
     let mut centres = Vec::new();
     for (k, v) in views.iter().enumerate() {
@@ -352,7 +359,7 @@ mod tests {
         let views = render_views(
             &t.mesh,
             &frame,
-            &viewpoints(&m.views.directions, Quat::IDENTITY),
+            &viewpoints(&m.views.directions, glam::Quat::IDENTITY),
         );
         let all: Vec<u32> = (0..t.mesh.positions.len() as u32).collect();
         let vv = vertex_views(&t.mesh, &views, &all, &m.views);
@@ -425,7 +432,7 @@ mod tests {
     #[test]
     fn per_pixel_images_cover_the_mesh() {
         let t = handle_box(1, false);
-        let imgs = view_images(&t.mesh, &model(1), &Silent).unwrap();
+        let imgs = view_images(&t.mesh, &model(1), None, &Silent).unwrap();
         assert_eq!(imgs.len(), 14);
         for img in &imgs {
             let covered = img.depth_mm.iter().filter(|d| d.is_finite()).count();

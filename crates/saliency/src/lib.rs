@@ -5,6 +5,7 @@
 //!
 //! | stage | module | paper |
 //! |---|---|---|
+//! | resting pose: base down, yaw from the footprint (not in the paper) | [`pose`] | |
 //! | viewpoints, scale modes, framing | [`views`] | 4.1 |
 //! | depth images (the `raster` crate), parallel over views | [`depth`] | 4.1 |
 //! | which views see each vertex, occlusion fallback | [`visibility`] | 4.1, 4.3 |
@@ -32,6 +33,7 @@ pub mod model;
 pub mod network;
 pub mod patches;
 pub mod plot;
+pub mod pose;
 pub mod rank;
 pub mod real;
 pub mod synthetic;

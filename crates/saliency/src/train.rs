@@ -103,8 +103,10 @@ pub struct TrainOptions {
     /// view combinations; all of them when there are fewer.
     pub view_pairs: u32,
     /// Randomly turned copies of the view set rendered per mesh besides the standard one
-    /// (default 2; not in the paper). Each adds patches of the mesh in another pose, so the
-    /// network cannot learn the pose instead of the shape: trained on upright meshes, the
+    /// (default 2; not in the paper): turned about the mesh's up when the views find up
+    /// ([`crate::pose::PoseMode::AutoUp`], the default), so the network does not depend on the
+    /// yaw, or turned at random altogether (`AsIs`), so it cannot learn the pose instead of the
+    /// shape: trained on upright meshes, the
     /// synthetic handle task's error on meshes in random poses falls from 16.6% with 0 to 2.1%
     /// with 2 (`examples/rotation_augmentation.rs`). Training time per pass does not change
     /// (`view_pairs` are drawn from all view sets); rendering and pool memory grow with it.
@@ -299,9 +301,18 @@ fn mesh_patches(
     let mut rng = ChaCha8Rng::seed_from_u64(
         options.seed ^ 0x005E_ED0F_F1E5 ^ mesh_index.wrapping_mul(0x9E37_79B9_7F4A_7C15),
     );
-    let mut rotations = vec![Quat::IDENTITY];
+    // The standard view set sees the mesh with its up as screen up; each augmented set turns
+    // it about up by a random angle (AutoUp), or at random altogether (AsIs, where there is no
+    // up to keep).
+    let (_, base) = crate::views::up_rotation(mesh, &options.views, None);
+    let mut rotations = vec![base];
     for _ in 0..options.rotations {
-        rotations.push(random_rotation(&mut rng));
+        rotations.push(match options.views.pose {
+            crate::pose::PoseMode::AutoUp => {
+                base * Quat::from_rotation_z(rng.random::<f32>() * std::f32::consts::TAU)
+            }
+            crate::pose::PoseMode::AsIs => random_rotation(&mut rng),
+        });
     }
     // Per vertex, its patches from every view set, in view-set order.
     let mut per_vertex: Vec<Vec<f32>> = vec![Vec::new(); vertices.len()];

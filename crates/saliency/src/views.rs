@@ -130,6 +130,10 @@ pub struct ViewOptions {
     /// A vertex visible in no view uses this many views where it is least occluded (paper
     /// section 4.3). Default 3.
     pub fallback_views: u32,
+    /// How each mesh's up is found before rendering ([`crate::pose`]). New models use
+    /// `AutoUp`; files without the field were trained as `AsIs`.
+    #[serde(default)]
+    pub pose: crate::pose::PoseMode,
 }
 
 impl Default for ViewOptions {
@@ -140,6 +144,7 @@ impl Default for ViewOptions {
             scale: ScaleMode::default(),
             visibility_tolerance_px: 1.5,
             fallback_views: 3,
+            pose: crate::pose::PoseMode::AutoUp,
         }
     }
 }
@@ -226,6 +231,17 @@ pub fn viewpoints(directions: &Directions, rotation: Quat) -> Vec<Viewpoint> {
             }
         })
         .collect()
+}
+
+/// The rotation that turns the views so they see `mesh` with `up` (or, when `None`, the up its
+/// pose mode chooses) as screen up: turning the views by R^-1 is turning the mesh by R.
+pub fn up_rotation(
+    mesh: &Mesh,
+    options: &ViewOptions,
+    up: Option<crate::pose::Up>,
+) -> (crate::pose::Up, Quat) {
+    let up = up.unwrap_or_else(|| crate::pose::choose_up(mesh, options.pose).0);
+    (up, up.to_z().inverse())
 }
 
 /// The framing of one mesh: where the cameras look, how large the images are, and the depth

@@ -10,6 +10,13 @@ use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum PosingArg {
+    Upright,
+    AsGenerated,
+    Random,
+}
+
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// The folder to fill (created if missing).
@@ -45,9 +52,10 @@ pub struct Args {
     /// Share of applicants who click at random everywhere (stopped by the qualification test).
     #[arg(long, default_value_t = 0.15)]
     pub spammer_share: f64,
-    /// Keep every mesh upright instead of rotating it at random.
-    #[arg(long)]
-    pub no_rotate: bool,
+    /// How meshes are posed: upright in the +Z-up or +Y-up convention with a random turn about
+    /// up (the default), as generated (+Z up), or turned at random altogether.
+    #[arg(long, value_enum, default_value_t = PosingArg::Upright)]
+    pub posing: PosingArg,
     /// Replace data already in DIR.
     #[arg(long)]
     pub force: bool,
@@ -69,7 +77,11 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
     let mut options = DataOptions {
         seed: args.seed,
         hit_share: args.hit_share,
-        rotate: !args.no_rotate,
+        posing: match args.posing {
+            PosingArg::Upright => crowd::dataset::Posing::Upright,
+            PosingArg::AsGenerated => crowd::dataset::Posing::AsGenerated,
+            PosingArg::Random => crowd::dataset::Posing::Random,
+        },
         ..DataOptions::default()
     };
     options.population.careless_share = args.careless_share;

@@ -26,14 +26,17 @@ pub struct Args {
     #[arg(short, long, value_name = "DIR")]
     pub output: PathBuf,
     #[command(flatten)]
+    pub up: crate::model_arg::UpArg,
+    #[command(flatten)]
     pub units: UnitsArg,
 }
 
 pub fn run(args: Args, ui: &Ui) -> Result<()> {
-    let (model, model_path) = load_model(&args.model)?;
+    let (any_model, model_path) = load_model(&args.model)?;
+    let model = any_model.deep(&model_path, "tactile views")?;
     let input = load_mesh(&args.mesh, args.units.units, ui)?;
     let bar = ui.progress();
-    let images = saliency::infer::view_images(&input.mesh, &model, &bar)
+    let images = saliency::infer::view_images(&input.mesh, model, args.up.up.0, &bar)
         .map_err(|e| anyhow::Error::new(e).context(args.mesh.display().to_string()))?;
     let finite = images
         .iter()
