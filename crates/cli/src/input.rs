@@ -52,6 +52,27 @@ pub struct Input {
     pub sha256: String,
 }
 
+impl Input {
+    /// An already-loaded mesh (in millimetres) as an input, for commands that load meshes in
+    /// bulk (rankings) and then run per-mesh stages.
+    pub fn from_mesh(path: PathBuf, mesh: Mesh) -> Input {
+        let n = mesh.positions.len();
+        Input {
+            path,
+            mesh,
+            attributes: Attributes::default(),
+            format: meshio::Format::Obj,
+            stored_vertices: n,
+            stored_index: (0..n as u32).collect(),
+            merged_duplicates: 0,
+            dropped_unreferenced: 0,
+            units: Units::Mm,
+            units_guessed: false,
+            sha256: String::new(),
+        }
+    }
+}
+
 /// Checks that `path` is a readable file; the error names it and says what is wrong.
 pub fn check_readable(path: &Path) -> Result<()> {
     match std::fs::metadata(path) {

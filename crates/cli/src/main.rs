@@ -8,6 +8,7 @@ mod errors;
 mod fsutil;
 mod input;
 mod model_arg;
+mod rankings_input;
 mod saliency_file;
 mod ui;
 
@@ -37,6 +38,9 @@ enum Command {
     /// Learn a saliency model from pairwise comparisons (a rankings file); write the model and
     /// its loss curve.
     Train(commands::train::Args),
+    /// How good a model is (paper section 6): pairwise error per family, k-fold
+    /// cross-validation of the deep ranking against RankSVM (Table 1), or NDCG.
+    Eval(commands::eval::Args),
     /// Per-vertex saliency and confidence of a mesh with a model; CSV, PLY or JSON.
     Saliency(commands::saliency::Args),
     /// Each view's depth image and per-pixel saliency as PNG (paper figure 10).
@@ -63,6 +67,7 @@ fn main() {
         Command::Repair(a) => commands::repair::run(a, &ui),
         Command::Papercraft(a) => commands::papercraft::run(a, &ui),
         Command::Train(a) => commands::train::run(a, &ui),
+        Command::Eval(a) => commands::eval::run(a, &ui),
         Command::Saliency(a) => commands::saliency::run(a, &ui),
         Command::Views(a) => commands::views::run(a, &ui),
         Command::Print(a) => commands::print::run(a, &ui),

@@ -21,8 +21,15 @@ pub trait Scorer: Sync {
 /// A learning method that can be cross-validated.
 pub trait Ranker: Sync {
     fn name(&self) -> &str;
-    /// Trains on `train` with hyper-parameter `c`.
-    fn fit(&self, train: &[&Pair], c: f64, seed: u64) -> Result<Box<dyn Scorer>, String>;
+    /// Trains on `train` with hyper-parameter `c`; the scorer must answer for the vertices in
+    /// `score` (pairs of mesh and vertex), and may answer 0 for any other.
+    fn fit(
+        &self,
+        train: &[&Pair],
+        c: f64,
+        seed: u64,
+        score: &[(u32, u32)],
+    ) -> Result<Box<dyn Scorer>, String>;
 }
 
 /// Settings for [`cross_validate`].
@@ -71,9 +78,11 @@ pub struct CvResult {
 }
 
 /// Cross-validates `ranker` over `pairs` (meshes `0..families.len()`, `families[m]` naming each
-/// mesh's object family).
+/// mesh's object family). `search` (default: `ranker`) fits the inner-fold models that choose C,
+/// so a method can search with cheaper settings than its final fits.
 pub fn cross_validate(
     ranker: &dyn Ranker,
+    search: Option<&dyn Ranker>,
     pairs: &[Pair],
     families: &[String],
     options: &CvOptions,
@@ -115,8 +124,9 @@ pub fn cross_validate(
             continue;
         }
         let seed = options.seed.wrapping_mul(1000).wrapping_add(k as u64);
-        let (chosen_c, inner_error) = choose_c(ranker, &train, options, seed, progress)?;
-        let model = ranker.fit(&train, chosen_c, seed)?;
+        let (chosen_c, inner_error) =
+            choose_c(search.unwrap_or(ranker), &train, options, seed, progress)?;
+        let model = ranker.fit(&train, chosen_c, seed, &vertices_of(&test))?;
         progress.advance(1);
         let score = |m: u32, v: u32| model.score(m, v);
         let e = pairwise_error(&test, &score);
@@ -143,6 +153,17 @@ pub fn cross_validate(
         per_family,
         overall,
     })
+}
+
+/// The distinct (mesh, vertex) keys of some pairs.
+fn vertices_of(pairs: &[&Pair]) -> Vec<(u32, u32)> {
+    let mut v: Vec<(u32, u32)> = pairs
+        .iter()
+        .flat_map(|p| [(p.mesh, p.a), (p.mesh, p.b)])
+        .collect();
+    v.sort_unstable();
+    v.dedup();
+    v
 }
 
 fn choose_c(
@@ -183,7 +204,7 @@ fn choose_c(
                 .map(|(p, _)| *p)
                 .collect();
             if !fit.is_empty() && !val.is_empty() {
-                let m = ranker.fit(&fit, c, seed.wrapping_add(j as u64))?;
+                let m = ranker.fit(&fit, c, seed.wrapping_add(j as u64), &vertices_of(&val))?;
                 e.add(pairwise_error(&val, &|mm, v| m.score(mm, v)));
             }
             progress.advance(1);

@@ -7,9 +7,10 @@
 //! - [`ndcg`]: normalised discounted cumulative gain of a model against user rankings of a few
 //!   points (section 6.3; Järvelin and Kekäläinen 2002).
 //! - [`table`]: the Table 1 layout in Markdown and JSON.
-//! - [`linear`]: the RankSVM baseline as a [`cv::Ranker`].
+//! - [`linear`]: the RankSVM baseline as a [`cv::Ranker`]; [`deep`]: the deep ranking.
 
 pub mod cv;
+pub mod deep;
 pub mod linear;
 pub mod metrics;
 pub mod ndcg;

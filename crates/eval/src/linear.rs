@@ -137,12 +137,18 @@ impl Ranker for LinearRanker {
         "ranksvm"
     }
 
-    fn fit(&self, train: &[&Pair], c: f64, _seed: u64) -> Result<Box<dyn Scorer>, String> {
+    fn fit(
+        &self,
+        train: &[&Pair],
+        c: f64,
+        _seed: u64,
+        score: &[(u32, u32)],
+    ) -> Result<Box<dyn Scorer>, String> {
         let (mean, scale) = self.standardisation(train);
         let (w, _) = self.solve(train, c, &mean, &scale);
-        let scores = self
-            .features
-            .keys()
+        let scores = score
+            .iter()
+            .filter(|k| self.features.contains_key(k))
             .map(|&k| {
                 let s: f64 = self
                     .standardised(k, &mean, &scale)

@@ -91,8 +91,15 @@ fn ranksvm_learns_ends_above_middles_and_reports_a_table() {
         inner_folds: 3,
         ..Default::default()
     };
-    let result =
-        eval::cv::cross_validate(&ranker, &pairs, &families, &options, &progress::Silent).unwrap();
+    let result = eval::cv::cross_validate(
+        &ranker,
+        None,
+        &pairs,
+        &families,
+        &options,
+        &progress::Silent,
+    )
+    .unwrap();
     assert_eq!(result.folds.len(), 5);
     assert!(
         result.overall.percent() < 10.0,

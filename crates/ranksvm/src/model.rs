@@ -7,7 +7,7 @@ use descriptors::{FeatureOptions, vertex_features};
 use mesh::Mesh;
 
 pub const MODEL_KIND: &str = "ranksvm";
-pub const FORMAT: &str = "tactile-model";
+pub const FORMAT: &str = "tactile-ranksvm-model";
 pub const VERSION: u32 = 1;
 
 /// A trained linear saliency `w · ((f(v) − mean) / scale)`.

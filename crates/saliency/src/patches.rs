@@ -31,6 +31,15 @@ pub struct PatchOptions {
     /// The value of background pixels and the clamp on relative depths, in depth units
     /// (default 2).
     pub background: f32,
+    /// A second, coarse patch around the same centre over a wider window, appended to the
+    /// network's input (not in the paper; its section 8 asks for "more global information"):
+    /// window and stride in pixels, 0 for none (the default). With `300` and `20` a 15 x 15
+    /// context covers the whole image, so the network can tell where on the object a point is
+    /// (the middle of a strap from its ends), which a 75-pixel patch cannot.
+    #[serde(default)]
+    pub context_window_px: u32,
+    #[serde(default)]
+    pub context_stride_px: u32,
 }
 
 impl Default for PatchOptions {
@@ -39,6 +48,8 @@ impl Default for PatchOptions {
             window_px: 75,
             stride_px: 5,
             background: 2.0,
+            context_window_px: 0,
+            context_stride_px: 0,
         }
     }
 }
@@ -49,9 +60,20 @@ impl PatchOptions {
         (self.window_px / self.stride_px.max(1)) as usize
     }
 
-    /// Values in a patch (the network's input size).
+    /// Values in a patch (the network's input size), the context's included.
     pub fn inputs(&self) -> usize {
-        self.side() * self.side()
+        self.side() * self.side() + self.context().map_or(0, |c| c.side() * c.side())
+    }
+
+    /// The context level as plain patch options, if there is one.
+    pub fn context(&self) -> Option<PatchOptions> {
+        (self.context_window_px > 0).then_some(PatchOptions {
+            window_px: self.context_window_px,
+            stride_px: self.context_stride_px,
+            background: self.background,
+            context_window_px: 0,
+            context_stride_px: 0,
+        })
     }
 
     /// Pixel offsets of the samples along a row or column.
@@ -82,27 +104,35 @@ impl PatchOptions {
                 self.background
             ));
         }
+        if let Some(c) = self.context() {
+            if c.stride_px == 0 || c.stride_px > c.window_px || c.window_px > 4096 {
+                return bad(format!(
+                    "context window {} px with stride {} px: the stride must be between 1 and the window, the window at most 4096 px",
+                    c.window_px, c.stride_px
+                ));
+            }
+        }
         Ok(())
     }
 }
 
-/// Extracts patches with fixed settings.
+/// One sampling level of [`Sampler`].
 ///
-/// Patches are cut from a [`Grid`]: the view's depth image rearranged into `stride x stride`
+/// Patches are cut from a [`LevelGrid`]: the view's depth image rearranged into `stride x stride`
 /// subsampled copies (one per pixel residue), each padded by a patch width of background on
 /// every side. A patch row is then `side` contiguous values of one copy, with no bounds checks;
 /// the values are bit-identical to sampling the image directly ([`Sampler::extract_direct`]).
 #[derive(Clone, Debug)]
-pub struct Sampler {
+pub struct Level {
     offsets: Vec<i32>,
     stride: i32,
     background: f32,
     inv_unit: f32,
 }
 
-/// One view's depth image, rearranged for fast patch extraction (see [`Sampler`]).
+/// One view's depth image, rearranged for fast patch extraction at one level (see [`Level`]).
 #[derive(Clone, Debug)]
-pub struct Grid {
+pub struct LevelGrid {
     /// Samples per subsampled copy, across and down (including the padding).
     gw: usize,
     gh: usize,
@@ -113,10 +143,10 @@ pub struct Grid {
     values: Vec<f32>,
 }
 
-impl Sampler {
+impl Level {
     /// A sampler for patches in `depth_unit_mm` units.
-    pub fn new(options: &PatchOptions, depth_unit_mm: f32) -> Sampler {
-        Sampler {
+    pub fn new(options: &PatchOptions, depth_unit_mm: f32) -> Level {
+        Level {
             offsets: options.offsets(),
             stride: options.stride_px.max(1) as i32,
             background: options.background,
@@ -128,17 +158,8 @@ impl Sampler {
         self.offsets.len() * self.offsets.len()
     }
 
-    /// The reference depth of a patch centred at pixel (x, y): the depth shown there, or
-    /// `vertex_depth` when the pixel is background.
-    #[inline]
-    pub fn center_depth(view: &DepthView, x: u32, y: u32, vertex_depth: f32) -> f32 {
-        let z = &view.zbuffer;
-        let d = z.depth[z.index(x, y)];
-        if d.is_finite() { d } else { vertex_depth }
-    }
-
-    /// Rearranges a view's depth image for [`Sampler::extract`].
-    pub fn grid(&self, view: &DepthView) -> Grid {
+    /// Rearranges a view's depth image for [`Level::extract`].
+    pub fn grid(&self, view: &DepthView) -> LevelGrid {
         let z = &view.zbuffer;
         let (w, h) = (z.width as i32, z.height as i32);
         let s = self.stride;
@@ -167,7 +188,7 @@ impl Sampler {
                 }
             }
         }
-        Grid {
+        LevelGrid {
             gw,
             gh,
             pad,
@@ -179,7 +200,7 @@ impl Sampler {
     /// Writes the patch centred at pixel (x, y) of the grid's view with reference depth `z_ref`
     /// (mm) into `out` (row-major, `inputs()` values).
     #[inline]
-    pub fn extract(&self, grid: &Grid, x: u32, y: u32, z_ref: f32, out: &mut [f32]) {
+    pub fn extract(&self, grid: &LevelGrid, x: u32, y: u32, z_ref: f32, out: &mut [f32]) {
         let s = grid.stride;
         let side = self.offsets.len();
         let (bg, inv) = (self.background, self.inv_unit);
@@ -225,6 +246,72 @@ impl Sampler {
     }
 }
 
+/// Extracts patches with fixed settings: the main level and, when set, the context level
+/// (see [`PatchOptions::context_window_px`]), written one after the other.
+#[derive(Clone, Debug)]
+pub struct Sampler {
+    main: Level,
+    context: Option<Level>,
+}
+
+/// One view's depth image, rearranged for fast patch extraction, per level.
+#[derive(Clone, Debug)]
+pub struct Grid {
+    main: LevelGrid,
+    context: Option<LevelGrid>,
+}
+
+impl Sampler {
+    /// A sampler for patches in `depth_unit_mm` units.
+    pub fn new(options: &PatchOptions, depth_unit_mm: f32) -> Sampler {
+        Sampler {
+            main: Level::new(options, depth_unit_mm),
+            context: options.context().map(|c| Level::new(&c, depth_unit_mm)),
+        }
+    }
+
+    pub fn inputs(&self) -> usize {
+        self.main.inputs() + self.context.as_ref().map_or(0, Level::inputs)
+    }
+
+    /// The reference depth of a patch centred at pixel (x, y): the depth shown there, or
+    /// `vertex_depth` when the pixel is background.
+    #[inline]
+    pub fn center_depth(view: &DepthView, x: u32, y: u32, vertex_depth: f32) -> f32 {
+        let z = &view.zbuffer;
+        let d = z.depth[z.index(x, y)];
+        if d.is_finite() { d } else { vertex_depth }
+    }
+
+    /// Rearranges a view's depth image for [`Sampler::extract`].
+    pub fn grid(&self, view: &DepthView) -> Grid {
+        Grid {
+            main: self.main.grid(view),
+            context: self.context.as_ref().map(|c| c.grid(view)),
+        }
+    }
+
+    /// Writes the patch centred at pixel (x, y) with reference depth `z_ref` (mm) into `out`.
+    #[inline]
+    pub fn extract(&self, grid: &Grid, x: u32, y: u32, z_ref: f32, out: &mut [f32]) {
+        let n = self.main.inputs();
+        self.main.extract(&grid.main, x, y, z_ref, &mut out[..n]);
+        if let (Some(c), Some(g)) = (&self.context, &grid.context) {
+            c.extract(g, x, y, z_ref, &mut out[n..n + c.inputs()]);
+        }
+    }
+
+    /// The same patch sampled straight from the depth image (the reference for
+    /// [`Sampler::extract`]).
+    pub fn extract_direct(&self, view: &DepthView, x: u32, y: u32, z_ref: f32, out: &mut [f32]) {
+        let n = self.main.inputs();
+        self.main.extract_direct(view, x, y, z_ref, &mut out[..n]);
+        if let Some(c) = &self.context {
+            c.extract_direct(view, x, y, z_ref, &mut out[n..n + c.inputs()]);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -248,6 +335,12 @@ mod tests {
             ..o
         };
         assert_eq!(o.offsets(), vec![-3, 0, 3]);
+        let c = PatchOptions {
+            context_window_px: 300,
+            context_stride_px: 20,
+            ..PatchOptions::default()
+        };
+        assert_eq!(c.inputs(), 225 + 225);
     }
 
     #[test]
@@ -291,16 +384,25 @@ mod tests {
                 window_px: 9,
                 stride_px: 3,
                 background: 1.5,
+                ..PatchOptions::default()
             },
             PatchOptions {
                 window_px: 7,
                 stride_px: 1,
                 background: 2.0,
+                ..PatchOptions::default()
             },
             PatchOptions {
                 window_px: 80,
                 stride_px: 8,
                 background: 2.0,
+                ..PatchOptions::default()
+            },
+            // With a whole-image context level after the main patch.
+            PatchOptions {
+                context_window_px: 64,
+                context_stride_px: 4,
+                ..PatchOptions::default()
             },
         ] {
             let o = ViewOptions {

@@ -1,4 +1,5 @@
 pub mod crowd;
+pub mod eval;
 pub mod info;
 pub mod papercraft;
 pub mod print;

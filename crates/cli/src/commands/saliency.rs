@@ -5,7 +5,7 @@ use crate::colormap::jet;
 use crate::errors::bad_input;
 use crate::fsutil::write_atomic;
 use crate::input::{Input, UnitsArg, load_mesh};
-use crate::model_arg::{compute_saliency, load_model};
+use crate::model_arg::{AnyModel, UpArg, compute_saliency, load_model, note_up};
 use crate::ui::Ui;
 use anyhow::Result;
 use clap::ValueEnum;
@@ -44,6 +44,8 @@ pub struct Args {
     /// How values are mapped to [0, 1] (both keep the order).
     #[arg(long, value_enum, default_value_t = MappingArg::Minmax)]
     pub mapping: MappingArg,
+    #[command(flatten)]
+    pub up: UpArg,
     #[command(flatten)]
     pub units: UnitsArg,
 }
@@ -91,8 +93,10 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
             MappingArg::Minmax => Mapping::MinMax,
             MappingArg::Rank => Mapping::Rank,
         },
+        up: args.up.up.0,
         ..InferOptions::default()
     };
+    note_up(&input, &model, args.up.up, ui);
     let s = compute_saliency(&input, &model, &options, ui)?;
     match (&args.output, kind) {
         (None, _) => {
@@ -124,7 +128,8 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
                 "mesh_sha256": input.sha256,
                 "vertices": input.mesh.positions.len(),
                 "model": model_path.display().to_string(),
-                "modality": model.modality,
+                "modality": model.modality(),
+                "model_kind": model.kind(),
                 "saliency": s.values,
                 "confidence": s.confidence,
                 "raw": s.raw,
@@ -138,16 +143,27 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
     }
     let n = s.values.len().max(1) as f64;
     let mean_conf = s.confidence.iter().map(|&c| c as f64).sum::<f64>() / n;
-    let unseen = s.visible_views.iter().filter(|&&v| v == 0).count();
-    ui.note(format!(
-        "{} saliency for {} vertices with {} ({} views); mean confidence {:.2}; {} vertices visible in no view",
-        model.modality,
-        s.values.len(),
-        model_path.display(),
-        model.views.directions.count(),
-        mean_conf,
-        unseen
-    ));
+    match &model {
+        AnyModel::Deep(m) => {
+            let unseen = s.visible_views.iter().filter(|&&v| v == 0).count();
+            ui.note(format!(
+                "{} saliency for {} vertices with {} ({} views); mean confidence {:.2}; {} vertices visible in no view",
+                m.modality,
+                s.values.len(),
+                model_path.display(),
+                m.views.directions.count(),
+                mean_conf,
+                unseen
+            ));
+        }
+        AnyModel::Linear(m) => ui.note(format!(
+            "{} saliency for {} vertices with the RankSVM model {} ({} features)",
+            m.modality,
+            s.values.len(),
+            model_path.display(),
+            m.weights.len()
+        )),
+    }
     if let Some(p) = &args.output {
         ui.note(format!("wrote {}", p.display()));
     }

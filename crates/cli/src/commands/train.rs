@@ -3,7 +3,8 @@
 
 use crate::errors::bad_input;
 use crate::fsutil::{OutputDir, write_atomic};
-use crate::input::{Input, UnitsArg, check_readable, load_mesh};
+use crate::input::UnitsArg;
+use crate::rankings_input::{LoadedRankings, load_rankings};
 use crate::ui::Ui;
 use anyhow::{Context, Result};
 use clap::ValueEnum;
@@ -24,6 +25,14 @@ pub enum OptimizerArg {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum PoseArg {
+    /// +z or +y, whichever the mesh stands on (saliency::pose).
+    AutoUp,
+    /// The file's +z (the paper's upright meshes).
+    AsIs,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum ScaleArg {
     /// Each mesh scaled to fit the depth images (the paper).
     Fit,
@@ -31,13 +40,10 @@ pub enum ScaleArg {
     Physical,
 }
 
-#[derive(clap::Args, Debug)]
-pub struct Args {
-    /// The rankings file (JSON Lines; mesh paths are relative to it).
-    pub rankings: PathBuf,
-    /// Where to write the model (conventionally NAME.model.json).
-    #[arg(short, long, value_name = "MODEL")]
-    pub output: PathBuf,
+/// The training settings, shared by `tactile train` and `tactile eval` (which trains a model
+/// per fold with them).
+#[derive(clap::Args, Debug, Clone)]
+pub struct TrainSettings {
     /// Passes over all comparisons.
     #[arg(long, default_value_t = 100)]
     pub passes: u32,
@@ -84,9 +90,31 @@ pub struct Args {
     /// Patch subsampling stride in pixels (the patch is window/stride samples on a side).
     #[arg(long, default_value_t = 5, value_name = "PX")]
     pub stride_px: u32,
+    /// How each mesh's up is found before its views are rendered: auto-up (+z or +y, whichever
+    /// it stands on) or as-is (the file's +z, the paper).
+    #[arg(long, value_enum, default_value_t = PoseArg::AutoUp)]
+    pub pose: PoseArg,
+    /// A second, coarse context patch over a wider window, appended to the input (0 = none,
+    /// the paper): its window in pixels.
+    #[arg(long, default_value_t = 0, value_name = "PX")]
+    pub context_window_px: u32,
+    /// The context patch's subsampling stride in pixels.
+    #[arg(long, default_value_t = 20, value_name = "PX")]
+    pub context_stride_px: u32,
     /// Hidden layer sizes, comma-separated (the input is the patch size, the output 1).
     #[arg(long, default_value = "100,100,50,20", value_name = "N,N,..")]
     pub hidden: String,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The rankings file (JSON Lines; mesh paths are relative to it).
+    pub rankings: PathBuf,
+    /// Where to write the model (conventionally NAME.model.json).
+    #[arg(short, long, value_name = "MODEL")]
+    pub output: PathBuf,
+    #[command(flatten)]
+    pub settings: TrainSettings,
     /// Where to write the loss per pass as CSV [default: next to the model, .loss.csv].
     #[arg(long, value_name = "FILE")]
     pub loss_csv: Option<PathBuf>,
@@ -117,69 +145,83 @@ fn beside(model: &Path, suffix: &str) -> PathBuf {
     model.with_file_name(format!("{stem}{suffix}"))
 }
 
-fn options(a: &Args) -> Result<TrainOptions> {
-    let patch = PatchOptions {
-        window_px: a.window_px,
-        stride_px: a.stride_px,
-        ..PatchOptions::default()
-    };
-    let mut sizes = vec![patch.inputs()];
-    for part in a.hidden.split(',').map(str::trim).filter(|p| !p.is_empty()) {
-        let n: usize = part.parse().map_err(|_| {
+impl TrainSettings {
+    /// The library's options for these flags (checked).
+    pub fn options(&self) -> Result<TrainOptions> {
+        let a = self;
+        let patch = PatchOptions {
+            window_px: a.window_px,
+            stride_px: a.stride_px,
+            context_window_px: a.context_window_px,
+            context_stride_px: if a.context_window_px > 0 {
+                a.context_stride_px
+            } else {
+                0
+            },
+            ..PatchOptions::default()
+        };
+        let mut sizes = vec![patch.inputs()];
+        for part in a.hidden.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+            let n: usize = part.parse().map_err(|_| {
             bad_input(format!(
                 "--hidden: `{part}` is not a layer size (give positive integers separated by commas)"
             ))
         })?;
-        sizes.push(n);
+            sizes.push(n);
+        }
+        sizes.push(1);
+        let optimizer = match a.optimizer {
+            OptimizerArg::Paper => Optimizer::Paper,
+            OptimizerArg::Adam => Optimizer::adam(),
+        };
+        let scale = match a.scale {
+            ScaleArg::Fit => ScaleMode::default(),
+            ScaleArg::Physical => ScaleMode::physical(a.mm_per_pixel),
+        };
+        let directions = if a.views.eq_ignore_ascii_case("cube14") {
+            Directions::Cube14
+        } else {
+            let count: u32 = a.views.parse().map_err(|_| {
+                bad_input(format!(
+                    "--views `{}`: give cube14 or a number of evenly spread directions",
+                    a.views
+                ))
+            })?;
+            Directions::Spread { count }
+        };
+        let o = TrainOptions {
+            sizes,
+            views: ViewOptions {
+                directions,
+                image_px: a.image_px,
+                scale,
+                pose: match a.pose {
+                    PoseArg::AutoUp => saliency::pose::PoseMode::AutoUp,
+                    PoseArg::AsIs => saliency::pose::PoseMode::AsIs,
+                },
+                ..ViewOptions::default()
+            },
+            patch,
+            loss: LossOptions {
+                c: a.c,
+                margin: a.margin,
+            },
+            optimizer,
+            learning_rate: a.lr.unwrap_or(optimizer.default_learning_rate()),
+            passes: a.passes,
+            batch: a.batch,
+            view_pairs: a.view_pairs,
+            rotations: a.rotations,
+            seed: a.seed,
+            ..TrainOptions::default()
+        };
+        o.validate().map_err(|e| bad_input(e.to_string()))?;
+        Ok(o)
     }
-    sizes.push(1);
-    let optimizer = match a.optimizer {
-        OptimizerArg::Paper => Optimizer::Paper,
-        OptimizerArg::Adam => Optimizer::adam(),
-    };
-    let scale = match a.scale {
-        ScaleArg::Fit => ScaleMode::default(),
-        ScaleArg::Physical => ScaleMode::physical(a.mm_per_pixel),
-    };
-    let directions = if a.views.eq_ignore_ascii_case("cube14") {
-        Directions::Cube14
-    } else {
-        let count: u32 = a.views.parse().map_err(|_| {
-            bad_input(format!(
-                "--views `{}`: give cube14 or a number of evenly spread directions",
-                a.views
-            ))
-        })?;
-        Directions::Spread { count }
-    };
-    let o = TrainOptions {
-        sizes,
-        views: ViewOptions {
-            directions,
-            image_px: a.image_px,
-            scale,
-            ..ViewOptions::default()
-        },
-        patch,
-        loss: LossOptions {
-            c: a.c,
-            margin: a.margin,
-        },
-        optimizer,
-        learning_rate: a.lr.unwrap_or(optimizer.default_learning_rate()),
-        passes: a.passes,
-        batch: a.batch,
-        view_pairs: a.view_pairs,
-        rotations: a.rotations,
-        seed: a.seed,
-        ..TrainOptions::default()
-    };
-    o.validate().map_err(|e| bad_input(e.to_string()))?;
-    Ok(o)
 }
 
 pub fn run(args: Args, ui: &Ui) -> Result<()> {
-    let options = options(&args)?;
+    let options = args.settings.options()?;
     let loss_csv = args
         .loss_csv
         .clone()
@@ -188,51 +230,15 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
         .loss_svg
         .clone()
         .unwrap_or_else(|| beside(&args.output, ".loss.svg"));
-    check_readable(&args.rankings)?;
-    let name = args.rankings.display().to_string();
-    let bytes = std::fs::read(&args.rankings)
-        .map_err(|e| bad_input(format!("{name}: cannot read: {e}")))?;
-    let rankings_sha = rankings::sha256_hex(&bytes);
-    let (lines, notes) =
-        rankings::read(&bytes[..]).map_err(|e| anyhow::Error::new(e).context(name.clone()))?;
-    if let Some(l) = notes.truncated_last_line {
-        ui.note(format!(
-            "{name}: line {l} is cut off (an interrupted write); skipped it"
-        ));
-    }
-    // Load every mesh once, quietly; report the units assumed in one line.
-    let base = args
-        .rankings
-        .parent()
-        .map(Path::to_path_buf)
-        .unwrap_or_default();
-    let quiet = Ui::new(true);
-    let mut inputs: Vec<Input> = Vec::new();
-    let t0 = Instant::now();
-    let resolved = rankings::resolve(&lines, |mesh| {
-        let path = base.join(mesh);
-        let input = load_mesh(&path, args.units.units, &quiet).map_err(|e| format!("{e:#}"))?;
-        let facts = rankings::MeshFacts {
-            sha256: input.sha256.clone(),
-            vertex_count: input.mesh.positions.len(),
-        };
-        inputs.push(input);
-        Ok(facts)
-    })
-    .map_err(|e| anyhow::Error::new(e).context(name.clone()))?;
-    let guessed: Vec<&Input> = inputs.iter().filter(|i| i.units_guessed).collect();
-    if !guessed.is_empty() {
-        let mut by_unit: std::collections::BTreeMap<&str, usize> = Default::default();
-        for i in &guessed {
-            *by_unit.entry(i.units.name()).or_default() += 1;
-        }
-        let list: Vec<String> = by_unit.iter().map(|(u, n)| format!("{n} in {u}")).collect();
-        ui.note(format!(
-            "units guessed from size for {} meshes: {} (pass --units to set them)",
-            guessed.len(),
-            list.join(", ")
-        ));
-    }
+    let loaded = load_rankings(&args.rankings, args.units.units, ui)?;
+    let LoadedRankings {
+        name,
+        sha256: rankings_sha,
+        base,
+        resolved,
+        meshes,
+        load_seconds: load_s,
+    } = loaded;
     let comparisons: Vec<Comparison> = resolved
         .pairs
         .iter()
@@ -243,14 +249,6 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
             relation: p.relation,
         })
         .collect();
-    let meshes: Vec<mesh::Mesh> = inputs.into_iter().map(|i| i.mesh).collect();
-    let load_s = t0.elapsed().as_secs_f64();
-    ui.note(format!(
-        "{name}: {} `{}` comparisons over {} meshes",
-        comparisons.len(),
-        resolved.modality,
-        meshes.len()
-    ));
 
     let bar = ui.progress();
     let t1 = Instant::now();
