@@ -48,6 +48,28 @@ pub fn saliency_clusters(
     let c = ckmeans(&x, Some(&w), k)?;
     let mut labels = c.labels;
     let report = islands.map(|o| merge_small_islands(mesh, &mut labels, o));
+    Ok(clusters_from_labels(
+        mesh, values, labels, &c.centers, report,
+    ))
+}
+
+/// The statistics of clusters already labelled (by [`saliency_clusters`], or by a command that
+/// clusters itself, such as `tactile print`): `labels` per vertex (0 = least salient), `centers`
+/// per cluster (their count is k; an empty cluster reports its centre as mean and range).
+/// `values` and `labels` must have one entry per vertex and every label must be below k.
+pub fn clusters_from_labels(
+    mesh: &Mesh,
+    values: &[f32],
+    labels: Vec<u32>,
+    centers: &[f64],
+    islands: Option<IslandReport>,
+) -> Clusters {
+    let n = mesh.positions.len();
+    let k = centers.len();
+    assert_eq!(values.len(), n, "one value per vertex");
+    assert_eq!(labels.len(), n, "one label per vertex");
+    let x: Vec<f64> = values.iter().map(|&v| v as f64).collect();
+    let w = vertex_areas(mesh);
     let faces = face_labels(&mesh.faces, &labels);
     let mut sum = vec![0.0; k];
     let mut weight = vec![0.0; k];
@@ -72,22 +94,22 @@ pub fn saliency_clusters(
             } else if vertices[l] > 0 {
                 0.5 * (range[l][0] + range[l][1])
             } else {
-                c.centers[l]
+                centers[l]
             }
         })
         .collect();
     for l in 0..k {
         if vertices[l] == 0 {
-            range[l] = [c.centers[l], c.centers[l]];
+            range[l] = [centers[l], centers[l]];
         }
     }
-    Ok(Clusters {
+    Clusters {
         labels,
         face_labels: faces,
         mean,
         range,
         area_mm2: area,
         vertices,
-        islands: report,
-    })
+        islands,
+    }
 }

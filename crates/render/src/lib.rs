@@ -28,7 +28,7 @@ pub mod style;
 pub mod surface;
 pub mod views;
 
-pub use clusters::{Clusters, saliency_clusters};
+pub use clusters::{Clusters, clusters_from_labels, saliency_clusters};
 pub use colormap::Colormap;
 pub use draw::{Edges, Geometry, Light, Lighting, ViewOptions, render_view};
 pub use export::{GlbOptions, glb_scene, ply_attributes};

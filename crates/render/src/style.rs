@@ -219,6 +219,40 @@ fn cluster_label(options: &StyleOptions, c: &Clusters, i: usize) -> String {
     }
 }
 
+/// The `clusters` style for clusters already computed (so a picture can show exactly the
+/// clusters a command made its parts from): one flat colour per cluster with crisp borders, and
+/// a swatch legend naming them (`options.cluster_names`), most salient first.
+pub fn cluster_surface(mesh: &Mesh, c: &Clusters, options: &StyleOptions) -> (Surface, Legend) {
+    let n = mesh.positions.len();
+    let k = c.k();
+    let colors: Vec<_> = (0..k)
+        .map(|i| cluster_color(options.colormap, i, k))
+        .collect();
+    let entries = (0..k)
+        .rev()
+        .map(|i| (colors[i], cluster_label(options, c, i)))
+        .collect();
+    (
+        Surface {
+            color: ColorSource::Vertex(
+                c.labels
+                    .iter()
+                    .map(|&l| linear_rgb(colors[l as usize]))
+                    .collect(),
+            ),
+            interpolation: Interpolation::Regions,
+            specular: vec![0.18; n],
+            shininess: vec![30.0; n],
+            grime: None,
+            grip: None,
+        },
+        Legend::Swatches {
+            title: "clusters".into(),
+            entries,
+        },
+    )
+}
+
 /// Builds the surface for `style`. `base_colors` are the mesh's own vertex colours (sRGB), used
 /// as the base material of `wear` and `grip` when present.
 pub fn style_surface(
@@ -272,36 +306,11 @@ pub fn style_surface(
             },
             bar,
         ),
-        Style::Clusters => {
-            let c = clusters.as_ref().expect("clusters computed above");
-            let k = c.k();
-            let colors: Vec<_> = (0..k)
-                .map(|i| cluster_color(options.colormap, i, k))
-                .collect();
-            let entries = (0..k)
-                .rev()
-                .map(|i| (colors[i], cluster_label(options, c, i)))
-                .collect();
-            (
-                Surface {
-                    color: ColorSource::Vertex(
-                        c.labels
-                            .iter()
-                            .map(|&l| linear_rgb(colors[l as usize]))
-                            .collect(),
-                    ),
-                    interpolation: Interpolation::Regions,
-                    specular: vec![0.18; n],
-                    shininess: vec![30.0; n],
-                    grime: None,
-                    grip: None,
-                },
-                Legend::Swatches {
-                    title: "clusters".into(),
-                    entries,
-                },
-            )
-        }
+        Style::Clusters => cluster_surface(
+            mesh,
+            clusters.as_ref().expect("clusters computed above"),
+            options,
+        ),
         Style::Wear => {
             let w = &options.wear;
             let amount: Vec<f32> = t.iter().map(|&x| w.darken * x.powf(w.gamma)).collect();
