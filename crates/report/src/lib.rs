@@ -38,7 +38,10 @@ pub use document::{
 };
 pub use html::write_html;
 pub use materials::{Material, MaterialKind, MaterialSet, parse_materials};
-pub use suggestion::{MeshInfo, ModelInfo, SaliencyInput, SuggestionOptions, material_report};
+pub use suggestion::{
+    MeshInfo, ModelInfo, SaliencyInput, SuggestionOptions, confidence_section, histogram_section,
+    material_report, model_section, png_figure, saliency_section, value_label,
+};
 
 /// Why a report could not be built. Each variant says how to fix the input.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -92,7 +92,8 @@ impl Default for SuggestionOptions {
     }
 }
 
-fn png_figure(img: &render::Image, caption: String) -> Figure {
+/// An image as a figure (PNG inlined), its caption also its alternative text.
+pub fn png_figure(img: &render::Image, caption: String) -> Figure {
     Figure {
         image: Embedded::png(img.to_png(), caption.clone()),
         caption,
@@ -124,9 +125,7 @@ pub fn material_report(
     let clusters = saliency_clusters(mesh, input.values, k, options.islands.as_ref())?;
     let geometry = Geometry::new(mesh, options.figure.crease_deg);
     let modality = input.model.modality.clone();
-    let value_label = modality
-        .as_ref()
-        .map_or("saliency".to_string(), |m| format!("{m} saliency"));
+    let value_label = value_label(modality.as_deref());
     let names: Vec<String> = (0..k)
         .map(|c| match (&assigned, materials) {
             (Some(a), Some(m)) => m.items[a[c]].name.clone(),
@@ -166,12 +165,22 @@ pub fn material_report(
     };
     step(summary(mesh, info, input, k, materials), &mut report);
     step(
-        renders(mesh, &geometry, input.values, &style, &figure, &clusters)?,
+        saliency_section(
+            mesh,
+            &geometry,
+            input.values,
+            &style,
+            &figure,
+            Some(&clusters),
+        )?,
         &mut report,
     );
-    step(histogram(input.values, options), &mut report);
     step(
-        confidence(mesh, &geometry, input.confidence, &figure)?,
+        histogram_section(input.values, options.histogram_bins, options.colormap),
+        &mut report,
+    );
+    step(
+        confidence_section(mesh, &geometry, input.confidence, &figure)?,
         &mut report,
     );
     step(
@@ -191,7 +200,7 @@ pub fn material_report(
         suggestions(mesh, &geometry, input.values, &style, &figure)?,
         &mut report,
     );
-    step(model(&input.model), &mut report);
+    step(model_section(&input.model), &mut report);
     step(settings(&style, &figure, options, k), &mut report);
     progress.finish();
     Ok(report)
@@ -257,21 +266,42 @@ fn summary(
     Section::new("Summary").with(Block::KeyValues(kv))
 }
 
-fn renders(
+/// The colour-bar title for a modality's values: "grasp saliency", or "saliency".
+pub fn value_label(modality: Option<&str>) -> String {
+    modality.map_or("saliency".to_string(), |m| format!("{m} saliency"))
+}
+
+/// The "Saliency" section: the heat map from the figure's views and, when `clusters` is given,
+/// those clusters in flat colours (named by `style.cluster_names`). Commands that cluster
+/// themselves (`tactile print`) pass their own clusters so the picture matches their parts.
+pub fn saliency_section(
     mesh: &Mesh,
     geometry: &Geometry,
     values: &[f32],
     style: &StyleOptions,
     figure: &FigureOptions,
-    clusters: &Clusters,
+    clusters: Option<&Clusters>,
 ) -> Result<Section, ReportError> {
+    render::check_values(values, mesh.positions.len(), "saliency")?;
     let heat = style_surface(mesh, values, None, Style::Heat, style)?;
     let img = render_figure(geometry, &heat.surface, Some(&heat.legend), figure);
     let views: Vec<String> = figure.views.iter().map(|v| v.label()).collect();
-    let mut cl = style_surface(mesh, values, None, Style::Clusters, style)?;
-    // The clusters of the table (already computed), not a second clustering.
-    cl.clusters = Some(clusters.clone());
-    let cimg = render_figure(geometry, &cl.surface, Some(&cl.legend), figure);
+    let mut figures = vec![png_figure(
+        &img,
+        format!(
+            "{} ({} colour map)",
+            style.value_label,
+            style.colormap.name()
+        ),
+    )];
+    if let Some(clusters) = clusters {
+        let (surface, legend) = render::style::cluster_surface(mesh, clusters, style);
+        let cimg = render_figure(geometry, &surface, Some(&legend), figure);
+        figures.push(png_figure(
+            &cimg,
+            "Material clusters (one flat colour each)".into(),
+        ));
+    }
     Ok(Section::new("Saliency")
         .with(Block::Paragraph(format!(
             "How likely each point is to be {}: {} is most salient. Views: {}.",
@@ -288,21 +318,12 @@ fn renders(
             },
             views.join(", ")
         )))
-        .with(Block::Figures(vec![
-            png_figure(
-                &img,
-                format!(
-                    "{} ({} colour map)",
-                    style.value_label,
-                    style.colormap.name()
-                ),
-            ),
-            png_figure(&cimg, "Material clusters (one flat colour each)".into()),
-        ])))
+        .with(Block::Figures(figures)))
 }
 
-fn histogram(values: &[f32], options: &SuggestionOptions) -> Section {
-    let bins = options.histogram_bins.max(1);
+/// The "Distribution" section: a histogram of `values` in `bins` bins coloured by `colormap`.
+pub fn histogram_section(values: &[f32], bins: usize, colormap: Colormap) -> Section {
+    let bins = bins.max(1);
     let (lo, hi) = values
         .iter()
         .fold((f32::INFINITY, f32::NEG_INFINITY), |(a, c), &v| {
@@ -330,7 +351,7 @@ fn histogram(values: &[f32], options: &SuggestionOptions) -> Section {
                 lo: lo + i as f64 * step,
                 hi: lo + (i + 1) as f64 * step,
                 value: c as f64,
-                color: options.colormap.srgb((i as f32 + 0.5) / bins as f32),
+                color: colormap.srgb((i as f32 + 0.5) / bins as f32),
             })
             .collect(),
     };
@@ -349,7 +370,8 @@ fn histogram(values: &[f32], options: &SuggestionOptions) -> Section {
         )))
 }
 
-fn confidence(
+/// The "Confidence" section: the confidence map (cividis), or a note that there is none.
+pub fn confidence_section(
     mesh: &Mesh,
     geometry: &Geometry,
     confidence: Option<&[f32]>,
@@ -616,7 +638,8 @@ fn suggestions(
         .with(Block::Figures(figs)))
 }
 
-fn model(m: &ModelInfo) -> Section {
+/// The "Model" section: where the saliency came from.
+pub fn model_section(m: &ModelInfo) -> Section {
     let or = |v: &Option<String>, why: &str| v.clone().unwrap_or_else(|| why.to_string());
     let mut kv = vec![
         ("modality".to_string(), or(&m.modality, "not given")),
