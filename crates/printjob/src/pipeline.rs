@@ -91,6 +91,8 @@ pub struct PrintPart {
 pub struct PrintJob {
     pub parts: Vec<PrintPart>,
     pub clusters: cluster::Clustering,
+    /// Each input vertex's cluster after the surface clean-up (what the voxels took).
+    pub vertex_labels: Vec<u32>,
     pub islands: cluster::IslandReport,
     pub grid: voxelize::Grid,
     pub solid: voxelize::SolidStats,
@@ -199,6 +201,7 @@ pub fn plan_print(
     Ok(PrintJob {
         parts,
         clusters: clustering,
+        vertex_labels: labels,
         islands,
         grid: labelled.grid,
         solid: solid.stats,
