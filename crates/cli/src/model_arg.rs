@@ -1,18 +1,19 @@
 //! `--model grasp|press|touch|PATH` and computing saliency for a loaded mesh: shared by every
-//! command that needs per-vertex saliency (saliency, views, print, papercraft, render).
+//! command that needs per-vertex saliency (saliency, views, print, papercraft, render, report),
+//! and the model's metadata for reports.
 //!
 //! A name without a path separator or extension is a profile: `profiles/<name>.model.json`,
 //! looked for in `$TACTILE_PROFILES` when set (and only there), else in `../../profiles` beside
 //! the executable (a `target/release/tactile` build finds the repository's `profiles/`), else in
 //! `./profiles`. Anything else is a model file path.
 
-#![allow(dead_code)] // parts are used by the fabrication and render commands
-
 use crate::errors::bad_input;
 use crate::input::Input;
-use crate::saliency_file::load_saliency;
+use crate::saliency_file::{load_confidence, load_saliency};
 use crate::ui::Ui;
 use anyhow::Result;
+use mesh::Mesh;
+use report::ModelInfo;
 use saliency::{InferOptions, Model, VertexSaliency};
 use std::path::{Path, PathBuf};
 
@@ -78,14 +79,129 @@ pub fn resolve_model_path(arg: &str) -> Result<PathBuf> {
     )))
 }
 
+/// A model file, loaded and checked, with what a report says about it.
+#[derive(Clone, Debug)]
+pub struct LoadedModel {
+    pub model: Model,
+    pub path: PathBuf,
+    /// SHA-256 of the file's bytes.
+    pub sha256: String,
+    /// When it was trained, if the file records it (a string field `trained` or `date`, at the
+    /// top level or under `training`). Files `tactile train` writes record none, so the same
+    /// inputs and seed write the same bytes; a profile can add one.
+    pub date: Option<String>,
+}
+
 /// Loads and checks the model a `--model` value names.
-pub fn load_model(arg: &str) -> Result<(Model, PathBuf)> {
+pub fn load_model_file(arg: &str) -> Result<LoadedModel> {
     let path = resolve_model_path(arg)?;
     let bytes = std::fs::read(&path)
         .map_err(|e| bad_input(format!("{}: cannot read: {e}", path.display())))?;
     let model = Model::from_bytes(&bytes)
         .map_err(|e| anyhow::Error::new(e).context(path.display().to_string()))?;
-    Ok((model, path))
+    Ok(LoadedModel {
+        model,
+        sha256: rankings::sha256_hex(&bytes),
+        date: recorded_date(&bytes),
+        path,
+    })
+}
+
+/// Loads and checks the model a `--model` value names.
+pub fn load_model(arg: &str) -> Result<(Model, PathBuf)> {
+    let m = load_model_file(arg)?;
+    Ok((m.model, m.path))
+}
+
+/// The training date a model file records, if any (see [`LoadedModel::date`]).
+fn recorded_date(bytes: &[u8]) -> Option<String> {
+    let v: serde_json::Value = serde_json::from_slice(bytes).ok()?;
+    let pick = |o: &serde_json::Value| {
+        ["trained", "date"]
+            .iter()
+            .find_map(|k| o.get(k).and_then(|d| d.as_str()).map(str::to_string))
+    };
+    pick(&v).or_else(|| v.get("training").and_then(pick))
+}
+
+impl LoadedModel {
+    /// The model's metadata for reports: modality, training data, date, kind, settings.
+    pub fn info(&self) -> ModelInfo {
+        let m = &self.model;
+        let net = &m.network;
+        let sizes: Vec<String> = net.sizes.iter().map(|s| s.to_string()).collect();
+        let mut extra = vec![
+            (
+                "model kind".to_string(),
+                format!(
+                    "{} {} ({} hidden layers, {} output), deep ranking (paper section 4)",
+                    net.kind,
+                    sizes.join("-"),
+                    net.hidden_activation,
+                    net.output_activation
+                ),
+            ),
+            (
+                "views".into(),
+                format!(
+                    "{} views, {} px depth images, {} scale; {} px patches sampled every {} px",
+                    m.views.directions.count(),
+                    m.views.image_px,
+                    m.views.scale.name(),
+                    m.patch.window_px,
+                    m.patch.stride_px
+                ),
+            ),
+        ];
+        let training_data = m.training.as_ref().map(|t| {
+            extra.push((
+                "training".into(),
+                format!(
+                    "{} passes, {} optimizer, learning rate {}, batch {}, C {}, margin {}, {} rotations, seed {}",
+                    t.passes,
+                    t.optimizer.name(),
+                    t.learning_rate,
+                    t.batch,
+                    t.c,
+                    t.margin,
+                    t.rotations,
+                    t.seed
+                ),
+            ));
+            extra.push(("final loss".into(), format!("{:.4}", t.final_loss)));
+            if let Some(e) = t.error_per_pass.last() {
+                extra.push((
+                    "final training pair error".into(),
+                    format!("{:.1}%", 100.0 * e),
+                ));
+            }
+            format!(
+                "{} comparisons ({} more, {} same) on {} meshes; rankings file SHA-256 {}",
+                t.comparisons,
+                t.inequalities,
+                t.equalities,
+                t.meshes,
+                t.rankings_sha256.as_deref().unwrap_or("not recorded")
+            )
+        });
+        extra.push((
+            "model file".into(),
+            format!("format {} version {}", m.format, m.version),
+        ));
+        extra.push(("model file SHA-256".into(), self.sha256.clone()));
+        ModelInfo {
+            modality: Some(m.modality.clone()),
+            training_data: Some(
+                training_data.unwrap_or_else(|| "not recorded in the model file".into()),
+            ),
+            trained: Some(self.date.clone().unwrap_or_else(|| {
+                "not recorded in the model file (tactile train stores nothing time-dependent)"
+                    .into()
+            })),
+            source: self.path.display().to_string(),
+            extra,
+        }
+    }
 }
 
 /// Runs `model` on a loaded mesh, with a progress bar.
@@ -95,40 +211,126 @@ pub fn compute_saliency(
     options: &InferOptions,
     ui: &Ui,
 ) -> Result<VertexSaliency> {
-    let bar = ui.progress();
-    saliency::vertex_saliency(&input.mesh, model, options, &bar)
-        .map_err(|e| anyhow::Error::new(e).context(input.path.display().to_string()))
+    compute_saliency_on(&input.mesh, &input.path, model, options, ui)
 }
 
-/// Where per-vertex saliency comes from: a model (default) or a precomputed file. Flatten this
-/// into a command's arguments.
+/// Runs `model` on `mesh` (made from the file `source`, which error messages name), with a
+/// progress bar.
+pub fn compute_saliency_on(
+    mesh: &Mesh,
+    source: &Path,
+    model: &Model,
+    options: &InferOptions,
+    ui: &Ui,
+) -> Result<VertexSaliency> {
+    let bar = ui.progress();
+    saliency::vertex_saliency(mesh, model, options, &bar)
+        .map_err(|e| anyhow::Error::new(e).context(source.display().to_string()))
+}
+
+/// Where per-vertex saliency comes from: exactly one of a model (`--model`) and a file of
+/// precomputed values (`--saliency`). Flatten this into a command's arguments.
 #[derive(clap::Args, Debug, Clone)]
+#[group(required = true, multiple = false)]
 pub struct SaliencyArgs {
-    /// The saliency model: grasp, press or touch (the default profiles), a profile name, or a
-    /// model file (.model.json).
-    #[arg(long, value_name = "MODEL", conflicts_with = "saliency")]
+    /// The saliency model: grasp, press or touch (the default profiles, `make profiles`), another
+    /// profile name, or a model file (.model.json).
+    #[arg(long, value_name = "MODEL")]
     pub model: Option<String>,
-    /// Precomputed per-vertex saliency (CSV, PLY or JSON as `tactile saliency` writes) instead of
-    /// running a model.
+    /// Precomputed per-vertex saliency instead of a model: CSV with a `saliency` column (and
+    /// optionally `confidence`), PLY with those vertex properties, or JSON, as `tactile saliency`
+    /// writes, one value per vertex in the canonical numbering.
     #[arg(long, value_name = "FILE")]
     pub saliency: Option<PathBuf>,
 }
 
+/// A resolved [`SaliencyArgs`]: a loaded model, or a values file.
+#[derive(Clone, Debug)]
+pub enum SaliencySource {
+    Model(Box<LoadedModel>),
+    File(PathBuf),
+}
+
+/// Per-vertex saliency of one mesh and where it came from.
+#[derive(Clone, Debug)]
+pub struct Saliency {
+    /// In [0, 1] from a model; as given from a file.
+    pub values: Vec<f32>,
+    /// From the model, or the file's `confidence` column or property when it has one.
+    pub confidence: Option<Vec<f32>>,
+    pub info: ModelInfo,
+}
+
 impl SaliencyArgs {
-    /// Per-vertex saliency in [0, 1] for `input`: read from `--saliency`, or computed with
-    /// `--model` (or `default_model` when neither is given).
-    pub fn values(&self, input: &Input, default_model: &str, ui: &Ui) -> Result<Vec<f32>> {
-        if let Some(file) = &self.saliency {
-            return load_saliency(file, input.mesh.positions.len());
+    /// Resolves the arguments, loading and checking the model (so a bad model fails before any
+    /// long work). Exactly one of `--model` and `--saliency` must be given (clap checks it; this
+    /// says so too when the struct is built by hand).
+    pub fn source(&self) -> Result<SaliencySource> {
+        match (&self.model, &self.saliency) {
+            (Some(m), None) => Ok(SaliencySource::Model(Box::new(load_model_file(m)?))),
+            (None, Some(f)) => {
+                crate::input::check_readable(f)?;
+                Ok(SaliencySource::File(f.clone()))
+            }
+            _ => Err(bad_input(
+                "give exactly one of --model grasp|press|touch|PATH (compute the saliency with a model) and --saliency FILE (precomputed values)",
+            )),
         }
-        let arg = self.model.as_deref().unwrap_or(default_model);
-        let (model, path) = load_model(arg)?;
-        ui.note(format!(
-            "saliency: {} model {}",
-            model.modality,
-            path.display()
-        ));
-        Ok(compute_saliency(input, &model, &InferOptions::default(), ui)?.values)
+    }
+}
+
+impl SaliencySource {
+    /// The modality, when a model says it.
+    pub fn modality(&self) -> Option<&str> {
+        match self {
+            SaliencySource::Model(m) => Some(&m.model.modality),
+            SaliencySource::File(_) => None,
+        }
+    }
+
+    /// What a report says about the source.
+    pub fn info(&self) -> ModelInfo {
+        match self {
+            SaliencySource::Model(m) => m.info(),
+            SaliencySource::File(f) => ModelInfo {
+                modality: None,
+                training_data: None,
+                trained: None,
+                source: format!(
+                    "values read from {} (no model: its metadata is not known)",
+                    f.display()
+                ),
+                extra: Vec::new(),
+            },
+        }
+    }
+
+    /// The saliency of `mesh` (made from the file `mesh_file`): the model run on it with the
+    /// default inference settings, or the values file read for its vertex count.
+    pub fn compute(&self, mesh: &Mesh, mesh_file: &Path, ui: &Ui) -> Result<Saliency> {
+        let n = mesh.positions.len();
+        match self {
+            SaliencySource::Model(m) => {
+                ui.note(format!(
+                    "saliency: {} model {} on {} vertices",
+                    m.model.modality,
+                    m.path.display(),
+                    n
+                ));
+                let s =
+                    compute_saliency_on(mesh, mesh_file, &m.model, &InferOptions::default(), ui)?;
+                Ok(Saliency {
+                    values: s.values,
+                    confidence: Some(s.confidence),
+                    info: m.info(),
+                })
+            }
+            SaliencySource::File(f) => Ok(Saliency {
+                values: load_saliency(f, n)?,
+                confidence: load_confidence(f, n)?,
+                info: self.info(),
+            }),
+        }
     }
 }
 

@@ -54,6 +54,21 @@ fn write(dir: &Path, name: &str, text: &str) -> String {
     p.display().to_string()
 }
 
+/// A saliency CSV for the OBJ file `obj` (its height, in the canonical numbering tactile reads),
+/// written beside it.
+fn height_saliency(obj: &str) -> String {
+    let mesh = meshio::read_canonical(&std::fs::read(obj).unwrap(), Some("obj"))
+        .unwrap()
+        .mesh;
+    let mut csv = String::from("saliency\n");
+    for p in &mesh.positions {
+        csv += &format!("{}\n", p.z);
+    }
+    let path = format!("{obj}.saliency.csv");
+    std::fs::write(&path, csv).unwrap();
+    path
+}
+
 #[test]
 fn a_sphere_with_saliency_becomes_pages_per_stock_and_a_report() {
     let dir = tempfile::tempdir().unwrap();
@@ -112,6 +127,7 @@ fn a_sphere_with_saliency_becomes_pages_per_stock_and_a_report() {
         assert!(svg.contains("width=\"210mm\"") && svg.contains("height=\"297mm\""));
     }
     assert!(out.join("simplified.obj").exists());
+    assert!(out.join("report.html").exists());
     // Every page renders.
     if Command::new("rsvg-convert")
         .arg("--version")
@@ -149,6 +165,7 @@ fn a_sphere_with_saliency_becomes_pages_per_stock_and_a_report() {
 fn same_inputs_give_the_same_bytes() {
     let dir = tempfile::tempdir().unwrap();
     let mesh = write(dir.path(), "ball.obj", &sphere_obj(12, 16, false));
+    let sal = height_saliency(&mesh);
     let run = |name: &str| {
         let out = dir.path().join(name);
         let o = tactile(&[
@@ -156,6 +173,8 @@ fn same_inputs_give_the_same_bytes() {
             &mesh,
             "--units",
             "mm",
+            "--saliency",
+            &sal,
             "--faces",
             "200",
             "-o",
@@ -169,7 +188,7 @@ fn same_inputs_give_the_same_bytes() {
         files.sort();
         files
             .iter()
-            .filter(|p| p.extension().is_some_and(|e| e == "svg"))
+            .filter(|p| p.extension().is_some_and(|e| e == "svg" || e == "html"))
             .map(|p| std::fs::read(p).unwrap())
             .collect::<Vec<_>>()
     };
@@ -180,12 +199,15 @@ fn same_inputs_give_the_same_bytes() {
 fn open_meshes_are_capped_and_say_so() {
     let dir = tempfile::tempdir().unwrap();
     let mesh = write(dir.path(), "cup.obj", &sphere_obj(10, 16, true));
+    let sal = height_saliency(&mesh);
     let out = dir.path().join("net");
     let o = tactile(&[
         "papercraft",
         &mesh,
         "--units",
         "mm",
+        "--saliency",
+        &sal,
         "-o",
         out.to_str().unwrap(),
     ]);
@@ -205,10 +227,15 @@ fn open_meshes_are_capped_and_say_so() {
 fn bad_requests_exit_2_with_the_fix() {
     let dir = tempfile::tempdir().unwrap();
     let mesh = write(dir.path(), "ball.obj", &sphere_obj(8, 10, false));
+    let sal = height_saliency(&mesh);
     let out = dir.path().join("net");
     let o = out.to_str().unwrap();
     let check = |args: &[&str], needle: &str| {
-        let r = tactile(args);
+        let mut args = args.to_vec();
+        if !args.contains(&"--saliency") {
+            args.extend(["--saliency", sal.as_str()]);
+        }
+        let r = tactile(&args);
         assert_eq!(r.status.code(), Some(2), "{args:?}");
         let err = String::from_utf8_lossy(&r.stderr);
         assert!(err.contains(needle), "{args:?}: {err}");

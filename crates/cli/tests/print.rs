@@ -200,11 +200,12 @@ fn print_writes_a_3mf_stls_and_a_report_that_real_tools_accept() {
             let files = files_in(&out);
             assert!(files.contains(&"capsule.3mf".to_string()), "{files:?}");
             assert!(files.contains(&"report.json".to_string()));
+            assert!(files.contains(&"report.html".to_string()));
             let stls: Vec<&String> = files.iter().filter(|f| f.ends_with(".stl")).collect();
             assert_eq!(stls.len(), k, "{files:?}");
             assert_eq!(
                 files.len(),
-                k + 2,
+                k + 3,
                 "nothing else (no staging folder) is left: {files:?}"
             );
 

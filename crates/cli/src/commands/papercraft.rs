@@ -1,18 +1,27 @@
-//! `tactile papercraft MESH [--saliency FILE] [--faces N] [--clusters K] [--stocks FILE]
-//! [--page a4] [--scale S | --height-mm H] [--tabs one|both|none] -o DIR`
+//! `tactile papercraft MESH --model touch|grasp|PATH | --saliency FILE [--faces N] [--clusters K]
+//! [--stocks FILE] [--page a4] [--scale S | --height-mm H] [--tabs one|both|none] -o DIR`
 //!
-//! Paper section 7.1: simplify, cluster the saliency, unfold each cluster onto its own paper
-//! stock, write one SVG per page and a report.
+//! Paper section 7.1: simplify, compute the saliency on the simplified mesh ("We compute the
+//! saliency map for the simplified shape") or carry a precomputed one through simplification,
+//! cluster it, unfold each cluster onto its own paper stock, write one SVG per page,
+//! report.json and report.html (page thumbnails are the SVG pages themselves, inlined).
 
+use crate::commands::render::{Up, frame_of};
 use crate::errors::bad_input;
 use crate::fsutil::OutputDir;
-use crate::input::{UnitsArg, load_mesh};
+use crate::input::{Input, UnitsArg, load_mesh};
+use crate::model_arg::{Saliency, SaliencyArgs, SaliencySource};
 use crate::saliency_file::load_saliency;
 use crate::ui::Ui;
 use anyhow::{Context, Result};
-use simplify::{SimplifyError, SimplifyOptions, Target, simplify_mesh};
+use render::{Frame, Geometry, StyleOptions};
+use report::{Block, Cell, Part, Section, SuggestionOptions, Table};
+use simplify::{Simplified, SimplifyError, SimplifyOptions, Target, simplify_mesh};
 use std::path::PathBuf;
-use unfold::{PageSpec, PapercraftOptions, Scale, TabMode, TabOptions, papercraft};
+use unfold::{
+    PageSpec, Papercraft, PapercraftOptions, PieceKind, Scale, StockSet, TabMode, TabOptions,
+    papercraft,
+};
 
 /// Page sizes: a4, a3, letter, or WIDTHxHEIGHT in mm.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -54,10 +63,10 @@ pub enum TabsArg {
 pub struct Args {
     /// The mesh (OBJ, STL, PLY or OFF).
     pub mesh: PathBuf,
-    /// Per-vertex saliency (CSV with a `saliency` column, PLY with a `saliency` property, or a
-    /// JSON array), one value per vertex of MESH. Without it the whole model is one stock.
-    #[arg(long, value_name = "FILE")]
-    pub saliency: Option<PathBuf>,
+    /// The saliency: --model (computed on the simplified mesh, as the paper does) or
+    /// --saliency FILE (one value per vertex of MESH, carried through simplification).
+    #[command(flatten)]
+    pub saliency: SaliencyArgs,
     /// Simplify to at most this many faces (at least 4, at most the mesh's). Default: 500, or
     /// the mesh's own count when it has fewer.
     #[arg(long, value_name = "N")]
@@ -65,7 +74,8 @@ pub struct Args {
     /// Instead of a face count: simplify as far as an error of this many mm allows.
     #[arg(long, value_name = "MM", conflicts_with = "faces")]
     pub max_error_mm: Option<f64>,
-    /// Saliency clusters, one paper stock each (default: 4, or the number of stocks if fewer).
+    /// Saliency clusters, one paper stock each (default: 4, or the number of stocks if fewer;
+    /// 1 cuts the whole model from one stock).
     #[arg(long, value_name = "K")]
     pub clusters: Option<usize>,
     /// Paper stocks, flimsiest to sturdiest (a profiles/paper/*.toml file; default: the built-in
@@ -96,7 +106,11 @@ pub struct Args {
     /// Also write net.json: every face and tab polygon on its page (for checks and other tools).
     #[arg(long)]
     pub net_json: bool,
-    /// Output folder: SVG pages, report.json and simplified.obj.
+    /// Which axis is up in report.html's pictures: auto (z for STL, y for OBJ, PLY and OFF), y
+    /// or z.
+    #[arg(long, value_enum, default_value = "auto")]
+    pub up: Up,
+    /// Output folder: SVG pages, report.json, report.html and simplified.obj.
     #[arg(short, long, value_name = "DIR")]
     pub out: PathBuf,
     #[command(flatten)]
@@ -104,10 +118,13 @@ pub struct Args {
 }
 
 pub fn run(args: Args, ui: &Ui) -> Result<()> {
+    let source = args.saliency.source()?;
     let input = load_mesh(&args.mesh, args.units.units, ui)?;
-    let saliency = match &args.saliency {
-        Some(p) => Some(load_saliency(p, input.mesh.positions.len())?),
-        None => None,
+    // A values file describes the input mesh: simplification carries it. A model runs on the
+    // simplified mesh below.
+    let carried = match &source {
+        SaliencySource::File(p) => Some(load_saliency(p, input.mesh.positions.len())?),
+        SaliencySource::Model(_) => None,
     };
     let stocks = match &args.stocks {
         Some(p) => {
@@ -144,12 +161,12 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
         close_holes: !args.keep_holes,
         ..SimplifyOptions::default()
     };
-    let simplified = match simplify_mesh(&input.mesh, saliency.as_deref(), &sopts) {
+    let simplified = match simplify_mesh(&input.mesh, carried.as_deref(), &sopts) {
         Err(SimplifyError::MoreThanInput { available, .. })
             if args.faces.is_none() && args.max_error_mm.is_none() =>
         {
             sopts.target = Target::Faces(available);
-            simplify_mesh(&input.mesh, saliency.as_deref(), &sopts)
+            simplify_mesh(&input.mesh, carried.as_deref(), &sopts)
         }
         r => r,
     }
@@ -173,11 +190,18 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
         sr.deviation.map_or(0.0, |d| d.mean_mm)
     ));
 
-    let clusters = match (args.clusters, &saliency) {
-        (Some(k), _) => k,
-        (None, Some(_)) => 4.min(stocks.stocks.len()),
-        (None, None) => 1,
+    let sal = match &source {
+        SaliencySource::Model(_) => source.compute(&simplified.mesh, &args.mesh, ui)?,
+        SaliencySource::File(_) => Saliency {
+            values: simplified
+                .values
+                .clone()
+                .expect("simplification carries the values it is given"),
+            confidence: None,
+            info: source.info(),
+        },
     };
+    let clusters = args.clusters.unwrap_or(4.min(stocks.stocks.len()));
     if clusters == 0 {
         return Err(bad_input("--clusters 0: use at least 1"));
     }
@@ -209,14 +233,8 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
         ..PapercraftOptions::default()
     };
     let bar = ui.progress();
-    let net = papercraft(
-        &simplified.mesh,
-        simplified.values.as_deref(),
-        &stocks,
-        &options,
-        &bar,
-    )
-    .map_err(|e| bad_input(format!("{}: {e}", args.mesh.display())))?;
+    let net = papercraft(&simplified.mesh, Some(&sal.values), &stocks, &options, &bar)
+        .map_err(|e| bad_input(format!("{}: {e}", args.mesh.display())))?;
 
     let r = &net.report;
     if r.non_manifold_edges_split > 0 {
@@ -235,13 +253,31 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
             &r.free_edge_examples[..r.free_edge_examples.len().min(3)]
         ));
     }
-    let mut out = OutputDir::create(&args.out)?;
     let names = papersvg::page_file_names(&net.drawing);
     let svg_options = papersvg::SvgOptions::default();
-    for (page, name) in net.drawing.pages.iter().zip(&names) {
-        out.write(name, |w| {
-            papersvg::write_page(w, page, &title, &svg_options)
-        })?;
+    let mut svgs = Vec::new();
+    for page in &net.drawing.pages {
+        let mut bytes = Vec::new();
+        papersvg::write_page(&mut bytes, page, &title, &svg_options)?;
+        svgs.push(bytes);
+    }
+    let frame = frame_of(args.up, &input);
+    let doc = html_report(
+        &args,
+        &input,
+        &simplified,
+        &sal,
+        &stocks,
+        &net,
+        &options,
+        &names,
+        &svgs,
+        matches!(source, SaliencySource::Model(_)),
+        frame,
+    )?;
+    let mut out = OutputDir::create(&args.out)?;
+    for (bytes, name) in svgs.iter().zip(&names) {
+        out.write(name, |w| w.write_all(bytes))?;
     }
     out.write("simplified.obj", |w| {
         meshio::write(
@@ -259,7 +295,11 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
         "mesh": args.mesh.display().to_string(),
         "sha256": input.sha256,
         "units": input.units.symbol(),
-        "saliency": args.saliency.as_ref().map(|p| p.display().to_string()),
+        "saliency": crate::commands::print::saliency_json(&sal, source.modality()),
+        "saliency_on": match &source {
+            SaliencySource::Model(_) => "simplified mesh",
+            SaliencySource::File(_) => "input mesh, carried through simplification",
+        },
         "stock_set": stocks.name,
         "simplify": simplified.report,
         "papercraft": net.report,
@@ -270,6 +310,7 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
         w.write_all(text.as_bytes())?;
         w.write_all(b"\n")
     })?;
+    out.write("report.html", |w| report::write_html(w, &doc))?;
     out.commit()?;
     let r = &net.report;
     let per_stock: Vec<String> = r
@@ -289,6 +330,362 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
         args.out.display()
     ));
     Ok(())
+}
+
+/// `#rrggbb` as sRGB bytes (grey when it is not one).
+fn parse_hex(c: &str) -> [u8; 3] {
+    let h = c.trim_start_matches('#');
+    let byte = |i: usize| h.get(i..i + 2).and_then(|b| u8::from_str_radix(b, 16).ok());
+    match (h.len(), byte(0), byte(2), byte(4)) {
+        (6, Some(r), Some(g), Some(b)) => [r, g, b],
+        _ => [200, 200, 200],
+    }
+}
+
+/// report.html: the pages (the SVG pages themselves as thumbnails), paper per stock (sheets,
+/// area, mass), the saliency of the simplified mesh and the stock of every face, the histogram,
+/// the confidence map, the model and the settings.
+#[allow(clippy::too_many_arguments)]
+fn html_report(
+    args: &Args,
+    input: &Input,
+    simplified: &Simplified,
+    sal: &Saliency,
+    stocks: &StockSet,
+    net: &Papercraft,
+    options: &PapercraftOptions,
+    names: &[String],
+    svgs: &[Vec<u8>],
+    on_simplified: bool,
+    frame: Frame,
+) -> Result<report::Report> {
+    let mesh = &simplified.mesh;
+    let r = &net.report;
+    let defaults = SuggestionOptions::default();
+    let figure = render::FigureOptions {
+        frame,
+        ..defaults.figure.clone()
+    };
+    let geometry = Geometry::new(mesh, figure.crease_deg);
+    let modality = sal.info.modality.clone();
+    let name = args
+        .mesh
+        .file_name()
+        .map_or("mesh".into(), |s| s.to_string_lossy().into_owned());
+    let sheet_mm2 = r.page_width_mm * r.page_height_mm;
+
+    let mut doc = report::Report::new(format!("Papercraft: {name}"));
+    doc.subtitle = Some(format!(
+        "{} saliency, {} faces in {} islands on {} pages of {} stocks",
+        modality.as_deref().unwrap_or("tactile"),
+        r.faces,
+        r.islands,
+        r.pages,
+        r.stocks.iter().filter(|s| s.pages > 0).count()
+    ));
+    doc.footer = Some(format!(
+        "Written by tactile {} beside the SVG pages (Tactile Mesh Saliency, Lau et al., SIGGRAPH 2016, section 7.1). Self-contained: nothing in this file is loaded from elsewhere.",
+        env!("CARGO_PKG_VERSION")
+    ));
+
+    // Summary.
+    let total_sheets: f64 = r.stocks.iter().map(|s| s.pages as f64 * sheet_mm2).sum();
+    let total_mass: f64 = r
+        .stocks
+        .iter()
+        .map(|s| s.pages as f64 * sheet_mm2 * 1e-6 * s.grammage_gsm)
+        .sum();
+    let sr = &simplified.report;
+    doc.push(
+        Section::new("Summary")
+            .with(Block::Paragraph(format!(
+                "Print each SVG page at 100% on its stock, cut the solid lines, fold mountain folds (dash-dot) away from you and valley folds (dashed) towards you, and glue each tab under the edge with the same number. The more likely a region is {} the sturdier its paper (paper section 7.1).",
+                match modality.as_deref() {
+                    Some("grasp") => "grasped,",
+                    Some("press") => "pressed,",
+                    Some("touch") => "touched,",
+                    _ => "handled,",
+                }
+            )))
+            .with(Block::KeyValues(vec![
+                ("mesh".into(), name.clone()),
+                ("mesh SHA-256".into(), input.sha256.clone()),
+                (
+                    "simplified".into(),
+                    format!(
+                        "{} to {} faces (deviation: max {:.3} mm, mean {:.3} mm)",
+                        sr.input_faces,
+                        sr.output_faces,
+                        sr.deviation.map_or(0.0, |d| d.max_mm),
+                        sr.deviation.map_or(0.0, |d| d.mean_mm)
+                    ),
+                ),
+                ("saliency".into(), sal.info.source.clone()),
+                (
+                    "saliency computed on".into(),
+                    if on_simplified {
+                        format!("the simplified mesh ({} vertices)", mesh.positions.len())
+                    } else {
+                        "the input mesh, carried through simplification".into()
+                    },
+                ),
+                ("stock set".into(), stocks.name.clone()),
+                (
+                    "net".into(),
+                    format!(
+                        "{} islands, {} pages, {} cut edges, {} tabs, {} folds",
+                        r.islands, r.pages, r.cut_edges, r.tabs, r.folds
+                    ),
+                ),
+                (
+                    "scale".into(),
+                    format!("{:.4} paper mm per model mm", r.scale),
+                ),
+                (
+                    "page".into(),
+                    format!(
+                        "{} x {} mm, margin {} mm",
+                        r.page_width_mm, r.page_height_mm, r.margin_mm
+                    ),
+                ),
+                (
+                    "paper".into(),
+                    format!(
+                        "{:.3} m² of sheets, {:.1} g",
+                        total_sheets * 1e-6,
+                        total_mass
+                    ),
+                ),
+            ])),
+    );
+
+    // Pages: each SVG page as its own thumbnail.
+    let mut page_faces = vec![0usize; svgs.len()];
+    let mut page_area = vec![0.0f64; svgs.len()];
+    let mut page_islands: Vec<std::collections::BTreeSet<usize>> =
+        vec![Default::default(); svgs.len()];
+    for p in &net.pieces {
+        if matches!(p.kind, PieceKind::Face(_)) {
+            page_faces[p.page] += 1;
+        }
+        page_islands[p.page].insert(p.island);
+        let poly = &p.polygon;
+        let mut a = 0.0;
+        for i in 0..poly.len() {
+            let (u, v) = (poly[i], poly[(i + 1) % poly.len()]);
+            a += u[0] * v[1] - v[0] * u[1];
+        }
+        page_area[p.page] += 0.5 * a.abs();
+    }
+    let cards = net
+        .drawing
+        .pages
+        .iter()
+        .enumerate()
+        .map(|(i, page)| Part {
+            title: format!("{}: page {} of {}", page.stock_name, page.number, page.of),
+            thumbnail: Some(report::Embedded {
+                mime: report::Mime::Svg,
+                bytes: svgs[i].clone(),
+                alt: format!("page {} ({})", i + 1, names[i]),
+            }),
+            fields: vec![
+                ("stock".into(), page.stock_name.clone()),
+                ("islands".into(), page_islands[i].len().to_string()),
+                ("faces".into(), page_faces[i].to_string()),
+                (
+                    "paper cut".into(),
+                    format!(
+                        "{:.0} cm² ({:.0}% of the sheet)",
+                        page_area[i] / 100.0,
+                        100.0 * page_area[i] / sheet_mm2
+                    ),
+                ),
+            ],
+            file: Some(names[i].clone()),
+        })
+        .collect();
+    doc.push(Section::new("Pages").with(Block::Parts(cards)));
+
+    // Paper per stock.
+    let rows = r
+        .stocks
+        .iter()
+        .zip(&stocks.stocks)
+        .map(|(s, st)| {
+            let sheets = s.pages as f64 * sheet_mm2;
+            vec![
+                Cell::Swatch {
+                    color: parse_hex(&st.color),
+                    label: s.name.clone(),
+                },
+                Cell::number(s.grammage_gsm, 0, "g/m²"),
+                Cell::text(if s.clusters.is_empty() {
+                    "-".to_string()
+                } else {
+                    s.clusters
+                        .iter()
+                        .map(|c| (c + 1).to_string())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                }),
+                Cell::number(s.faces as f64, 0, ""),
+                Cell::number(s.islands as f64, 0, ""),
+                Cell::number(s.pages as f64, 0, ""),
+                Cell::number(s.face_area_mm2 / 100.0, 0, "cm²"),
+                Cell::number(s.tab_area_mm2 / 100.0, 0, "cm²"),
+                Cell::number(
+                    (s.face_area_mm2 + s.tab_area_mm2) * 1e-6 * s.grammage_gsm,
+                    1,
+                    "g",
+                ),
+                Cell::number(sheets * 1e-6 * s.grammage_gsm, 1, "g"),
+            ]
+        })
+        .collect();
+    doc.push(
+        Section::new("Paper stocks").with(Block::Table(Table {
+            columns: [
+                "stock",
+                "grammage",
+                "clusters",
+                "faces",
+                "islands",
+                "pages",
+                "faces area",
+                "tabs area",
+                "model mass",
+                "sheets mass",
+            ]
+            .map(String::from)
+            .to_vec(),
+            rows,
+            caption: Some(format!(
+                "Flimsiest first; clusters are numbered from the least salient (1), and the most salient cluster gets the sturdiest stock. Model mass is the paper of its faces and tabs; sheets mass is the whole {} x {} mm sheets used.",
+                r.page_width_mm, r.page_height_mm
+            )),
+        })),
+    );
+
+    // Saliency of the simplified mesh, and the stock of every face.
+    let style = StyleOptions {
+        clusters: r.clusters,
+        islands: Some(options.cluster_islands),
+        value_label: report::value_label(modality.as_deref()),
+        ..StyleOptions::default()
+    };
+    let rerr = |e: report::ReportError| bad_input(format!("{}: {e}", args.mesh.display()));
+    let mut sal_section =
+        report::saliency_section(mesh, &geometry, &sal.values, &style, &figure, None)
+            .map_err(rerr)?;
+    // Faces drawn flat in their stock's colour: each face its own three corners.
+    let mut faceted = mesh::Mesh {
+        positions: Vec::with_capacity(3 * mesh.faces.len()),
+        faces: Vec::with_capacity(mesh.faces.len()),
+        parts: None,
+    };
+    let mut colors = Vec::with_capacity(3 * mesh.faces.len());
+    for (f, face) in mesh.faces.iter().enumerate() {
+        let base = faceted.positions.len() as u32;
+        faceted
+            .positions
+            .extend(face.iter().map(|&v| mesh.positions[v as usize]));
+        faceted.faces.push([base, base + 1, base + 2]);
+        let c = render::color::linear_rgb(parse_hex(&stocks.stocks[net.face_stock[f]].color));
+        colors.extend([c; 3]);
+    }
+    let mut surface = render::Surface::uniform(faceted.positions.len(), [0; 3], 0.15, 30.0);
+    surface.color = render::surface::ColorSource::Vertex(colors);
+    let legend = render::Legend::Swatches {
+        title: "paper stocks".into(),
+        entries: r
+            .stocks
+            .iter()
+            .zip(&stocks.stocks)
+            .rev()
+            .filter(|(s, _)| s.faces > 0)
+            .map(|(s, st)| (parse_hex(&st.color), s.name.clone()))
+            .collect(),
+    };
+    let edged = render::FigureOptions {
+        view: render::ViewOptions {
+            edges: render::Edges {
+                wireframe: true,
+                ..render::Edges::default()
+            },
+            ..figure.view.clone()
+        },
+        ..figure.clone()
+    };
+    let img = render::render_figure(
+        &Geometry::new(&faceted, 0.0),
+        &surface,
+        Some(&legend),
+        &edged,
+    );
+    sal_section
+        .blocks
+        .push(Block::Figures(vec![report::png_figure(
+            &img,
+            "The paper stock of every face (edges drawn)".into(),
+        )]));
+    doc.push(sal_section);
+    doc.push(report::histogram_section(
+        &sal.values,
+        defaults.histogram_bins,
+        style.colormap,
+    ));
+    let mut conf = report::confidence_section(mesh, &geometry, sal.confidence.as_deref(), &figure)
+        .map_err(rerr)?;
+    if sal.confidence.is_none() {
+        conf.blocks = vec![Block::Note(
+            "No confidence values: precomputed saliency is carried through simplification without its confidence. Pass --model to compute both on the simplified mesh.".into(),
+        )];
+    }
+    doc.push(conf);
+    doc.push(report::model_section(&sal.info));
+    doc.push(Section::new("Settings").with(Block::KeyValues(vec![
+        ("clusters".into(), r.clusters.to_string()),
+        (
+            "simplification".into(),
+            match (args.faces, args.max_error_mm) {
+                (_, Some(e)) => format!("as far as an error of {e} mm allows"),
+                (Some(f), None) => format!("to {f} faces"),
+                (None, None) => "to 500 faces (the default), or the mesh's own count".into(),
+            },
+        ),
+        (
+            "tabs".into(),
+            format!(
+                "{}, {} mm high",
+                match args.tabs {
+                    TabsArg::One => "one per cut edge",
+                    TabsArg::Both => "on both sides of each cut edge",
+                    TabsArg::None => "none",
+                },
+                args.tab_height_mm
+            ),
+        ),
+        (
+            "holes".into(),
+            if args.keep_holes { "kept open" } else { "capped" }.into(),
+        ),
+        ("page".into(), format!("{} x {} mm", r.page_width_mm, r.page_height_mm)),
+        ("margin".into(), format!("{} mm", r.margin_mm)),
+        ("scale".into(), format!("{:.4}", r.scale)),
+        (
+            "stocks file".into(),
+            args.stocks
+                .as_ref()
+                .map_or("built-in profiles/paper/default.toml".into(), |p| p.display().to_string()),
+        ),
+        ("colour map".into(), style.colormap.name().into()),
+        (
+            "picture up axis".into(),
+            if frame == Frame::Z_UP { "+Z" } else { "+Y" }.into(),
+        ),
+    ])));
+    Ok(doc)
 }
 
 fn first_boundary_edges(m: &mesh::Mesh) -> Vec<[u32; 2]> {

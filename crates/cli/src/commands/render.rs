@@ -1,5 +1,5 @@
-//! `tactile render MESH --saliency FILE --style heat|clusters|wear|grip [--view V,..] [--size N]
-//! [--colormap M] -o out.png|out.ply|out.glb`
+//! `tactile render MESH --model grasp|press|touch|PATH | --saliency FILE
+//! --style heat|clusters|wear|grip [--view V,..] [--size N] [--colormap M] -o out.png|out.ply|out.glb`
 //!
 //! Draws the saliency map or a rendering suggestion (paper section 7.3) to PNG, or exports the
 //! styled mesh for other tools: PLY with vertex colours (plus `saliency` and `cluster`
@@ -8,7 +8,7 @@
 use crate::errors::bad_input;
 use crate::fsutil::write_atomic;
 use crate::input::{Input, UnitsArg, load_mesh};
-use crate::saliency_file::load_saliency;
+use crate::model_arg::SaliencyArgs;
 use crate::ui::Ui;
 use anyhow::Result;
 use render::{
@@ -39,11 +39,9 @@ pub enum EdgesArg {
 /// Options shared by `render` and `report`: where values come from and how views look.
 #[derive(clap::Args, Debug, Clone)]
 pub struct LookArgs {
-    /// Per-vertex saliency (CSV with a `saliency` column, PLY with a `saliency` property, or
-    /// JSON), one value per vertex in the mesh's canonical numbering. A `confidence` column or
-    /// property, when present, is read too.
-    #[arg(long, value_name = "FILE")]
-    pub saliency: PathBuf,
+    /// The saliency: --model (computed on MESH) or --saliency FILE.
+    #[command(flatten)]
+    pub saliency: SaliencyArgs,
     /// Views, comma-separated: front, back, left, right, top, bottom, three-quarter, or AZ:EL
     /// (degrees round from the front towards the right, and above the horizon). Default
     /// front,three-quarter (report: front,back,three-quarter).
@@ -66,13 +64,26 @@ pub struct LookArgs {
     pub units: UnitsArg,
 }
 
+/// The frame `up` names for a mesh read from `input`.
+pub fn frame_of(up: Up, input: &Input) -> Frame {
+    match up {
+        Up::Y => Frame::Y_UP,
+        Up::Z => Frame::Z_UP,
+        Up::Auto if input.format == meshio::Format::Stl => Frame::Z_UP,
+        Up::Auto => Frame::Y_UP,
+    }
+}
+
 impl LookArgs {
     pub fn frame(&self, input: &Input) -> Frame {
-        match self.up {
-            Up::Y => Frame::Y_UP,
-            Up::Z => Frame::Z_UP,
-            Up::Auto if input.format == meshio::Format::Stl => Frame::Z_UP,
-            Up::Auto => Frame::Y_UP,
+        frame_of(self.up, input)
+    }
+
+    /// What error messages about the values name: the values file, or the mesh the model ran on.
+    pub fn origin(&self, mesh: &Path) -> String {
+        match &self.saliency.saliency {
+            Some(f) => f.display().to_string(),
+            None => format!("{} (saliency from the model)", mesh.display()),
         }
     }
 
@@ -150,17 +161,21 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
     if args.clusters == 0 {
         return Err(bad_input("--clusters 0: use at least 1"));
     }
+    let source = args.look.saliency.source()?;
     let input = load_mesh(&args.mesh, args.look.units.units, ui)?;
     let mesh = &input.mesh;
-    let values = load_saliency(&args.look.saliency, mesh.positions.len())?;
+    let sal = source.compute(mesh, &input.path, ui)?;
+    let values = sal.values;
+    let origin = args.look.origin(&args.mesh);
     let style_options = StyleOptions {
         colormap: args.look.colormap,
         clusters: args.clusters,
+        value_label: report::value_label(source.modality()),
         ..StyleOptions::default()
     };
     let base = input.attributes.colors.as_deref();
     let styled = render::style_surface(mesh, &values, base, args.style, &style_options)
-        .map_err(|e| bad_input(format!("{}: {e}", args.look.saliency.display())))?;
+        .map_err(|e| bad_input(format!("{origin}: {e}")))?;
     match kind {
         Out::Png => {
             let figure = FigureOptions {
@@ -233,7 +248,7 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
                     args.clusters,
                     style_options.islands.as_ref(),
                 )
-                .map_err(|e| bad_input(format!("{}: {e}", args.look.saliency.display())))?,
+                .map_err(|e| bad_input(format!("{origin}: {e}")))?,
             };
             let name = args
                 .mesh

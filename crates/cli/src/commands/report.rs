@@ -1,4 +1,5 @@
-//! `tactile report MESH --saliency FILE [--materials FILE] [--clusters K] -o report.html`
+//! `tactile report MESH --model grasp|press|touch|PATH | --saliency FILE [--materials FILE]
+//! [--clusters K] -o report.html`
 //!
 //! The material-suggestion report: renders from several views, the saliency histogram, the
 //! confidence map, the cluster table with a suggested material or paper stock per cluster, the
@@ -8,11 +9,10 @@ use crate::commands::render::LookArgs;
 use crate::errors::bad_input;
 use crate::fsutil::write_atomic;
 use crate::input::load_mesh;
-use crate::saliency_file::{load_confidence, load_saliency};
 use crate::ui::Ui;
 use anyhow::Result;
 use render::FigureOptions;
-use report::{MeshInfo, ModelInfo, SaliencyInput, SuggestionOptions};
+use report::{MeshInfo, SaliencyInput, SuggestionOptions};
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
@@ -54,10 +54,10 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
             )
         }
     };
+    let source = args.look.saliency.source()?;
     let input = load_mesh(&args.mesh, args.look.units.units, ui)?;
-    let n = input.mesh.positions.len();
-    let values = load_saliency(&args.look.saliency, n)?;
-    let confidence = load_confidence(&args.look.saliency, n)?;
+    let sal = source.compute(&input.mesh, &input.path, ui)?;
+    let (values, confidence) = (sal.values, sal.confidence);
     let defaults = SuggestionOptions::default();
     let mut settings = vec![(
         "antialiasing".to_string(),
@@ -108,16 +108,7 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
     let saliency = SaliencyInput {
         values: &values,
         confidence: confidence.as_deref(),
-        model: ModelInfo {
-            modality: None,
-            training_data: None,
-            trained: None,
-            source: format!(
-                "values read from {} (no model: its metadata is not known)",
-                args.look.saliency.display()
-            ),
-            extra: Vec::new(),
-        },
+        model: sal.info,
     };
     let bar = ui.progress();
     let doc = report::material_report(
@@ -128,7 +119,7 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
         &options,
         &bar,
     )
-    .map_err(|e| bad_input(format!("{}: {e}", args.look.saliency.display())))?;
+    .map_err(|e| bad_input(format!("{}: {e}", args.look.origin(&args.mesh))))?;
     write_atomic(&args.output, |w| report::write_html(w, &doc))?;
     ui.note(format!(
         "wrote {} ({} sections{})",
