@@ -32,7 +32,7 @@ enum Command {
     /// Weld, drop degenerate and duplicate faces, orient consistently and outward; write OUT.
     Repair(commands::repair::Args),
     /// Papercraft nets (paper 7.1): simplify, cluster saliency onto paper stocks, unfold, and
-    /// write one SVG per page per stock plus report.json into DIR.
+    /// write one SVG per page per stock plus report.json and report.html into DIR.
     Papercraft(commands::papercraft::Args),
     /// Learn a saliency model from pairwise comparisons (a rankings file); write the model and
     /// its loss curve.
@@ -42,7 +42,7 @@ enum Command {
     /// Each view's depth image and per-pixel saliency as PNG (paper figure 10).
     Views(commands::views::Args),
     /// Multi-material print from per-vertex saliency: softer material where the hand grasps;
-    /// writes a 3MF, one STL per part and report.json into DIR.
+    /// writes a 3MF, one STL per part, report.json and report.html into DIR.
     Print(commands::print::Args),
     /// Draw the saliency map or a rendering suggestion (heat, clusters, wear, grip) to PNG, or
     /// export it as PLY with vertex colours or binary glTF with a material per cluster.

@@ -288,6 +288,14 @@ impl SaliencySource {
         }
     }
 
+    /// One line for a summary: "grasp model PATH" or "values read from FILE (...)".
+    pub fn describe(info: &ModelInfo) -> String {
+        match &info.modality {
+            Some(m) => format!("{m} model {}", info.source),
+            None => info.source.clone(),
+        }
+    }
+
     /// What a report says about the source.
     pub fn info(&self) -> ModelInfo {
         match self {

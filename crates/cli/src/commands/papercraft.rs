@@ -420,7 +420,10 @@ fn html_report(
                         sr.deviation.map_or(0.0, |d| d.mean_mm)
                     ),
                 ),
-                ("saliency".into(), sal.info.source.clone()),
+                (
+                    "saliency".into(),
+                    crate::model_arg::SaliencySource::describe(&sal.info),
+                ),
                 (
                     "saliency computed on".into(),
                     if on_simplified {

@@ -245,7 +245,10 @@ fn html_report(
                     "size".into(),
                     format!("{:.1} x {:.1} x {:.1} mm", b.x, b.y, b.z),
                 ),
-                ("saliency".into(), sal.info.source.clone()),
+                (
+                    "saliency".into(),
+                    crate::model_arg::SaliencySource::describe(&sal.info),
+                ),
                 (
                     "materials".into(),
                     format!("{} ({} materials): {}", set.name, n, set.description),
@@ -307,6 +310,7 @@ fn html_report(
                 ViewSpec::Named(render::View::Front),
                 ViewSpec::Named(render::View::ThreeQuarter),
             ],
+            size: 400,
             ..figure.clone()
         };
         let img = render::render_figure(
