@@ -20,16 +20,18 @@ all: build
 build:
 	$(CARGO) build --release --locked
 
-# The main job on a bundled example with the bundled default profile.
-# Until the saliency engine lands, the print demo's saliency is a stand-in written beside the
-# generated mesh (a bump around the middle of the handle, a function of position only).
+# The main job on a bundled example with the bundled default profile: a generated screwdriver
+# (the paper's figure 13 object) printed in four materials from its grasp saliency. Needs
+# profiles/grasp.model.json (`make profiles`); TACTILE_PROFILES=DIR uses another folder.
+DEMO_SEED ?= 3
 demo: build
 	@mkdir -p $(OUT)/demo
-	$(CARGO) run --release --locked -q -p testmeshes --example print_demo -- $(OUT)/demo
-	$(TACTILE) print $(OUT)/demo/screwdriver.obj --units mm \
-	  --saliency $(OUT)/demo/screwdriver-saliency.csv \
+	$(TACTILE) shapes screwdriver --seed $(DEMO_SEED) -o $(OUT)/demo/screwdriver.obj
+	$(TACTILE) print $(OUT)/demo/screwdriver.obj --units mm --model grasp \
 	  --materials profiles/materials/tpu-petg-pla.toml -o $(OUT)/demo/print
-	@echo "3MF for PrusaSlicer: $(OUT)/demo/print/screwdriver.3mf (one STL per part and report.json beside it)"
+	@echo "3MF for PrusaSlicer: $(OUT)/demo/print/screwdriver.3mf"
+	@echo "report (open in a browser): $(OUT)/demo/print/report.html"
+	@echo "beside them: one STL per part and report.json"
 
 # Installs what the tests drive, when missing. As root it uses apt and pip; otherwise it lists
 # what is missing and the tests that need it skip with a message.
