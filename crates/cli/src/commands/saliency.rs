@@ -96,7 +96,7 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
         up: args.up.up.0,
         ..InferOptions::default()
     };
-    note_up(&input, &model, args.up.up, ui);
+    note_up(&input.mesh, &input.path, &model, args.up.up, ui);
     let s = compute_saliency(&input, &model, &options, ui)?;
     match (&args.output, kind) {
         (None, _) => {
