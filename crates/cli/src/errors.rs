@@ -22,8 +22,11 @@ pub fn bad_input(message: impl Into<String>) -> anyhow::Error {
 /// 2 when the error comes from the input (a [`BadInput`] or a library's input error anywhere in
 /// the chain), 1 otherwise.
 pub fn exit_code(err: &anyhow::Error) -> i32 {
-    let input = err
-        .chain()
-        .any(|c| c.is::<BadInput>() || c.is::<meshio::ReadError>() || c.is::<mesh::MeshError>());
+    let input = err.chain().any(|c| {
+        c.is::<BadInput>()
+            || c.is::<meshio::ReadError>()
+            || c.is::<mesh::MeshError>()
+            || c.is::<label::LabelError>()
+    });
     if input { 2 } else { 1 }
 }

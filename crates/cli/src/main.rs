@@ -6,6 +6,7 @@ mod commands;
 mod errors;
 mod fsutil;
 mod input;
+mod pathutil;
 mod saliency_file;
 mod ui;
 
@@ -29,6 +30,8 @@ enum Command {
     Info(commands::info::Args),
     /// Weld, drop degenerate and duplicate faces, orient consistently and outward; write OUT.
     Repair(commands::repair::Args),
+    /// Label pairs of vertices in the browser (the direct-selection tool); writes rankings.
+    Label(commands::label::Args),
 }
 
 fn main() {
@@ -37,6 +40,7 @@ fn main() {
     let result = match cli.command {
         Command::Info(a) => commands::info::run(a, &ui),
         Command::Repair(a) => commands::repair::run(a, &ui),
+        Command::Label(a) => commands::label::run(a, &ui),
     };
     if let Err(err) = result {
         eprintln!("error: {err:#}");
