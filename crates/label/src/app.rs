@@ -17,7 +17,7 @@
 //! the page itself.
 
 use crate::http::{Request, Response};
-use crate::store::{Store, UndoRefused};
+use crate::store::Store;
 use crate::{Session, prompt};
 use rankings::{Comparison, Relation};
 use serde::Deserialize;
@@ -279,9 +279,6 @@ impl App {
         let mut store = self.store();
         let undone = match store.undo(|c| self.mesh_of(c).is_some()) {
             Ok(Ok(e)) => e,
-            Ok(Err(refused @ UndoRefused::Nothing)) => {
-                return Response::error(409, refused.to_string());
-            }
             Ok(Err(refused)) => return Response::error(409, refused.to_string()),
             Err(e) => return Response::error(500, format!("not undone: {e}")),
         };
