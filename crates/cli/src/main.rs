@@ -32,6 +32,8 @@ enum Command {
     Repair(commands::repair::Args),
     /// Label pairs of vertices in the browser (the direct-selection tool); writes rankings.
     Label(commands::label::Args),
+    /// Crowd rankings through Mechanical Turk: `hits make` and `hits ingest`.
+    Hits(commands::hits::Args),
 }
 
 fn main() {
@@ -41,6 +43,7 @@ fn main() {
         Command::Info(a) => commands::info::run(a, &ui),
         Command::Repair(a) => commands::repair::run(a, &ui),
         Command::Label(a) => commands::label::run(a, &ui),
+        Command::Hits(a) => commands::hits::run(a, &ui),
     };
     if let Err(err) = result {
         eprintln!("error: {err:#}");

@@ -78,6 +78,21 @@ pub fn size_text(size_mm: Vec3) -> String {
     )
 }
 
+/// A short ASCII size caption for images: "Real size: 12.0 x 9.6 x 8.2 cm".
+pub fn size_caption(size_mm: Vec3) -> String {
+    let mut d = [size_mm.x, size_mm.y, size_mm.z];
+    d.sort_by(|a, b| b.total_cmp(a));
+    let (div, unit, digits) = if d[0] < 10.0 {
+        (1.0, "mm", 1)
+    } else if d[0] < 1000.0 {
+        (10.0, "cm", 1)
+    } else {
+        (1000.0, "m", 2)
+    };
+    let f = |v: f32| format!("{:.*}", digits, v / div);
+    format!("Real size: {} x {} x {} {unit}", f(d[0]), f(d[1]), f(d[2]))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -88,6 +103,10 @@ mod tests {
         assert_eq!(length_text(120.0), "12 cm");
         assert_eq!(length_text(4.0), "4.0 mm");
         assert_eq!(length_text(1800.0), "1.80 m");
+        assert_eq!(
+            size_caption(Vec3::new(96.0, 120.0, 82.0)),
+            "Real size: 12.0 x 9.6 x 8.2 cm"
+        );
         assert_eq!(
             size_text(Vec3::new(96.0, 120.0, 82.0)),
             "Its real size: 12 cm at its largest (12.0 \u{d7} 9.6 \u{d7} 8.2 cm box)."

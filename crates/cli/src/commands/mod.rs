@@ -1,3 +1,4 @@
+pub mod hits;
 pub mod info;
 pub mod label;
 pub mod repair;
