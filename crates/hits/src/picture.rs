@@ -291,13 +291,26 @@ pub fn text(p: &mut Picture, x: i64, y: i64, s: &str, scale: u32, color: [u8; 3]
     }
 }
 
-/// Marks a vertex: a ring on the point and a lettered badge beside it, placed towards the
-/// image's inside so it never leaves the picture.
-pub fn marker(p: &mut Picture, at: Vec2, letter: char, color: [u8; 3]) {
-    let w = p.width as f32;
-    let dx = if at.x > w - 50.0 { -26.0 } else { 26.0 };
-    let dy = if at.y < 50.0 { 26.0 } else { -26.0 };
-    let badge = at + Vec2::new(dx, dy);
+/// Marks a vertex: a ring on the point and a lettered badge beside it. The badge goes up and
+/// to the right, or away from the other marker when that is near (so neither hides the other),
+/// and is mirrored back inside the picture at its edges.
+pub fn marker(p: &mut Picture, at: Vec2, other: Option<Vec2>, letter: char, color: [u8; 3]) {
+    let (w, h) = (p.width as f32, p.height as f32);
+    let mut dir = Vec2::new(1.0, -1.0).normalize();
+    if let Some(o) = other {
+        let d = at - o;
+        if d.length() > 1e-3 && d.length() < 90.0 {
+            dir = (d.normalize() + Vec2::new(0.0, -0.3)).normalize();
+        }
+    }
+    let reach = 37.0;
+    let mut badge = at + dir * reach;
+    if badge.x < 16.0 || badge.x > w - 16.0 {
+        badge.x = at.x - dir.x * reach;
+    }
+    if badge.y < 16.0 || badge.y > h - 16.0 {
+        badge.y = at.y - dir.y * reach;
+    }
     let dir = (badge - at).normalize();
     segment(p, at + dir * 8.0, badge - dir * 12.0, 3.5, WHITE);
     segment(p, at + dir * 8.0, badge - dir * 12.0, 2.0, color);
@@ -346,9 +359,11 @@ pub fn pair_image(
     for (k, &v) in views.iter().enumerate() {
         let (mut pic, s) = draw_view(mesh, normals, v, &[a, b], o);
         // B first, so A's badge is on top where they are close.
+        let at = |m: usize| Vec2::new(s[m].x, s[m].y);
         for (m, letter, color) in [(1, 'B', COLOR_B), (0, 'A', COLOR_A)] {
             if s[m].visible {
-                marker(&mut pic, Vec2::new(s[m].x, s[m].y), letter, color);
+                let other = s[1 - m].visible.then(|| at(1 - m));
+                marker(&mut pic, at(m), other, letter, color);
             }
         }
         let x0 = k as u32 * (o.view_px + gap);
