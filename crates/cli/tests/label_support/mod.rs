@@ -114,7 +114,17 @@ pub fn clickable(m: &TestMesh, w: u32, h: u32) -> Vec<(u32, f32, f32)> {
         .iter()
         .map(|p| p.distance(c))
         .fold(0.0f32, f32::max);
-    let cam = raster::Camera::fit_sphere(c, r, Vec3::Z, Vec3::Y, w, h, 0.05);
+    clickable_from(
+        m,
+        &raster::Camera::fit_sphere(c, r, Vec3::Z, Vec3::Y, w, h, 0.05),
+    )
+}
+
+/// [`clickable`] for any orthographic camera (for example the page's after a rotation).
+pub fn clickable_from(m: &TestMesh, cam: &raster::Camera) -> Vec<(u32, f32, f32)> {
+    let (w, h) = (cam.width, cam.height);
+    let b = mesh::bounding_box(&m.positions);
+    let r = b.diagonal() / 2.0;
     let s: Vec<Vec3> = m.positions.iter().map(|&p| cam.project(p)).collect();
     let z = raster::rasterize(&s, &m.faces, w, h);
     let mut nearest = vec![f32::INFINITY; m.positions.len()];
@@ -137,7 +147,7 @@ pub fn clickable(m: &TestMesh, w: u32, h: u32) -> Vec<(u32, f32, f32)> {
     let mut out = Vec::new();
     for (v, q) in s.iter().enumerate() {
         let inside = q.x > 40.0 && q.y > 40.0 && q.x < w as f32 - 40.0 && q.y < h as f32 - 40.0;
-        if !inside || nearest[v] < 10.0 || normals[v].normalize().z < 0.6 {
+        if !inside || nearest[v] < 10.0 || normals[v].normalize().dot(cam.eye_dir) < 0.6 {
             continue;
         }
         let Some(d) = z.depth_at(q.x, q.y) else {
@@ -364,7 +374,8 @@ impl Browser {
     pub fn wait_for(&self, condition: &str) {
         let t0 = Instant::now();
         loop {
-            if self.js(&format!("return !!({condition});")) == Value::Bool(true) {
+            let probe = format!("try {{ return !!({condition}); }} catch (e) {{ return false; }}");
+            if self.js(&probe) == Value::Bool(true) {
                 return;
             }
             if t0.elapsed() > Duration::from_secs(30) {
