@@ -221,9 +221,10 @@ pub fn plan(
     // Pairs: per mesh, never a known pair, rounded up to whole HITs.
     let slots = o.per_hit - o.controls;
     let wanted = (meshes.len() * o.pairs_per_mesh).div_ceil(slots) * slots;
+    let deficit = wanted - meshes.len() * o.pairs_per_mesh;
     let mut pairs: Vec<(usize, u32, u32)> = Vec::new();
     for (i, m) in meshes.iter().enumerate() {
-        let extra = usize::from(i < wanted - meshes.len() * o.pairs_per_mesh);
+        let extra = deficit / meshes.len() + usize::from(i < deficit % meshes.len());
         let avoid: HashSet<(u32, u32)> = known
             .iter()
             .filter(|k| k.mesh == i)

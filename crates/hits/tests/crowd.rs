@@ -384,3 +384,18 @@ fn crowd_form_task_answers_are_read() {
     assert_eq!(r.hit_assignments, 1);
     assert_eq!(kept.len(), 20);
 }
+
+#[test]
+fn pairs_are_rounded_up_to_whole_hits() {
+    // One mesh, 30 pairs wanted: two full HITs of 20 pairs.
+    let inputs = &inputs()[..1];
+    let options = MakeOptions {
+        pairs_per_mesh: 30,
+        view_px: 120,
+        known_per_mesh: 12,
+        ..MakeOptions::default()
+    };
+    let m = hits::plan(inputs, &[], &options, &progress::Silent).unwrap();
+    assert_eq!(m.hits.len(), 2);
+    assert!(m.hits.iter().all(|h| h.items.len() == 24), "{:?}", m.hits);
+}
