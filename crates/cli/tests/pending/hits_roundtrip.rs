@@ -1,5 +1,6 @@
 //! The crowd round trip (issue 9): `tactile hits make` on generated shapes, a results CSV written
-//! by simulated workers (careful ones with perception noise, careless ones at random), `tactile
+//! by the simulated crowd's workers (`crowd` crate: diligent ones with perception noise, careless
+//! and spammers at random), `tactile
 //! hits ingest`, then `tactile train`: the model's held-out error is within 2 points of a model
 //! trained on the same answers written to a rankings file directly (filtered by the simulation's
 //! own knowledge of who is careless, not by reading the results back).
@@ -8,12 +9,12 @@
 //! saliency, that the model orders wrongly.
 //!
 //! PENDING: this file lives in `tests/pending/` (which cargo does not build) until the `shapes`
-//! crate (issue 4) and `tactile train` / `tactile saliency` (issue 3) are on main. Then move it to
-//! `crates/cli/tests/hits_roundtrip.rs` and add to `crates/cli/Cargo.toml` `[dev-dependencies]`:
-//! `shapes`, `rand`, `rand_chacha`, `rand_distr` (all `.workspace = true`). Checked on a scratch
-//! merge of the `saliency` and `shapes` branches: passes in 19 s, held-out error 12.7% both ways.
-//! The workers are a stand-in for the simulated crowd of issue 4; switch to its worker model
-//! when it lands.
+//! and `crowd` crates (issue 4, branch `shapes`) and `tactile train` / `tactile saliency`
+//! (issue 3, branch `saliency`) are on main. Then move it to `crates/cli/tests/` as it is: the
+//! `shapes` branch makes `shapes`, `crowd`, `rand` and `rand_chacha` dependencies of the CLI
+//! package, so it needs no new dev-dependencies. Checked on a scratch merge of the `saliency` and
+//! `shapes` branches (at bc78d82 and a7a3594): passes in 14 s; 54 HIT assignments, 29.6%
+//! rejected; held-out error 14.05% through the HITs and 14.05% direct.
 
 mod label_support;
 
@@ -22,6 +23,7 @@ use hits::results::{Submitted, results_csv};
 use hits::{Answer, Manifest, Role};
 use label_support::TACTILE;
 use rand::{RngExt, SeedableRng};
+
 use std::path::Path;
 use std::process::Command;
 
@@ -52,29 +54,19 @@ fn write_shape(dir: &Path, family: shapes::Family, seed: u64) -> (String, Vec<f3
     (name, latent)
 }
 
-#[derive(Clone, Copy, PartialEq)]
-enum Kind {
-    Careful,
-    Careless,
-}
-
-fn answer(kind: Kind, s: &[f32], a: u32, b: u32, rng: &mut impl rand::Rng) -> Answer {
-    match kind {
-        Kind::Careless => [Answer::A, Answer::B, Answer::Same][rng.random_range(0..3)],
-        Kind::Careful => {
-            let noise: f32 = rand_distr::Distribution::sample(
-                &rand_distr::Normal::new(0.0, 0.05).unwrap(),
-                rng,
-            );
-            let d = s[a as usize] - s[b as usize] + noise;
-            if d.abs() < 0.05 {
-                Answer::Same
-            } else if d > 0.0 {
-                Answer::A
-            } else {
-                Answer::B
-            }
-        }
+/// The crowd's answer, in the HIT format.
+fn answer(
+    w: &crowd::Worker,
+    setting: crowd::worker::Setting,
+    s: &[f32],
+    a: u32,
+    b: u32,
+    rng: &mut impl rand::Rng,
+) -> Answer {
+    match crowd::worker::answer_in(w, setting, s[a as usize], s[b as usize], rng) {
+        crowd::Answer::A => Answer::A,
+        crowd::Answer::B => Answer::B,
+        crowd::Answer::Same => Answer::Same,
     }
 }
 
@@ -134,49 +126,82 @@ fn hits_round_trip_trains_like_the_answers_themselves() {
     // Manifest meshes are in file-name order, as `latent` is.
     let sal = |mesh: usize| &latent[mesh].1;
 
-    // Ten careful workers and three careless ones; each HIT answered by three workers.
-    let kinds: Vec<(String, Kind)> = (0..13)
-        .map(|i| (format!("W{i:02}"), if i % 4 == 3 { Kind::Careless } else { Kind::Careful }))
-        .collect();
+    // The simulated crowd's population (diligent, careless and spammers, with their perception
+    // noise and `same` thresholds); each HIT answered by three workers.
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let population = crowd::worker::PopulationOptions {
+        applicants: 16,
+        spammer_share: 0.15,
+        careless_share: 0.25,
+        ..Default::default()
+    };
+    let workers = crowd::worker::recruit(&population, &mut rng);
+    use crowd::worker::Setting;
+    // The direct path scores the same answers against the latent truth (not the manifest):
+    // qualification items and controls are right when they match the noiseless observer.
+    let right = |im: &hits::manifest::ImageEntry, a: Answer| {
+        let s = sal(im.mesh);
+        let t = crowd::worker::truth(s[im.a as usize], s[im.b as usize], 0.0);
+        matches!(
+            (t, a),
+            (crowd::Answer::A, Answer::A) | (crowd::Answer::B, Answer::B)
+        )
+    };
     let mut submitted = Vec::new();
     let mut direct = Vec::new();
-    for (w, kind) in &kinds {
+    let mut qualified = Vec::new();
+    for w in &workers {
         let answers: Vec<Option<Answer>> = m
             .qualification
             .items
             .iter()
-            .map(|&i| Some(answer(*kind, sal(m.images[i].mesh), m.images[i].a, m.images[i].b, &mut rng)))
+            .map(|&i| {
+                let im = &m.images[i];
+                Some(answer(w, Setting::Qualification, sal(im.mesh), im.a, im.b, &mut rng))
+            })
             .collect();
+        let score = m
+            .qualification
+            .items
+            .iter()
+            .zip(&answers)
+            .filter(|&(&i, a)| right(&m.images[i], a.unwrap()))
+            .count();
+        qualified.push(score >= 4);
         submitted.push(Submitted {
-            worker: w.clone(),
+            worker: w.id.clone(),
             hit: QUALIFICATION_ID.into(),
             answers,
         });
     }
     for (h, hit) in m.hits.iter().enumerate() {
         for k in 0..3 {
-            let (w, kind) = &kinds[(h * 3 + k) % kinds.len()];
+            let wi = (h * 3 + k) % workers.len();
+            let w = &workers[wi];
             let answers: Vec<Option<Answer>> = hit
                 .items
                 .iter()
                 .map(|&i| {
                     let im = &m.images[i];
-                    Some(answer(*kind, sal(im.mesh), im.a, im.b, &mut rng))
+                    Some(answer(w, Setting::Task, sal(im.mesh), im.a, im.b, &mut rng))
                 })
                 .collect();
-            // The direct path: the simulation knows who is careful, so it keeps their answers
-            // on the pairs without reading anything back.
-            if *kind == Kind::Careful {
+            let controls = hit
+                .items
+                .iter()
+                .zip(&answers)
+                .filter(|&(&i, a)| m.images[i].role == Role::Control && right(&m.images[i], a.unwrap()))
+                .count();
+            if qualified[wi] && controls >= 3 {
                 for (s, &i) in hit.items.iter().enumerate() {
                     let im = &m.images[i];
                     if im.role == Role::Pair {
-                        direct.push((im.mesh, im.a, im.b, answers[s].unwrap(), w.clone()));
+                        direct.push((im.mesh, im.a, im.b, answers[s].unwrap(), w.id.clone()));
                     }
                 }
             }
             submitted.push(Submitted {
-                worker: w.clone(),
+                worker: w.id.clone(),
                 hit: hit.id.clone(),
                 answers,
             });
