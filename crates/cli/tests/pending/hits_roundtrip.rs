@@ -75,7 +75,13 @@ fn held_out_error(dir: &Path, model: &str, held: &[(String, Vec<f32>)]) -> f64 {
     let (mut wrong, mut total) = (0usize, 0usize);
     for (name, latent) in held {
         let csv = tactile(
-            &["saliency", &format!("held/{name}.obj"), "--model", model, "--quiet"],
+            &[
+                "saliency",
+                &format!("held/{name}.obj"),
+                "--model",
+                model,
+                "--quiet",
+            ],
             dir,
         );
         let pred: Vec<f32> = csv
@@ -117,8 +123,23 @@ fn hits_round_trip_trains_like_the_answers_themselves() {
 
     tactile(
         &[
-            "hits", "make", "meshes", "--modality", "grasp", "--units", "mm", "--known-saliency",
-            "--pairs-per-mesh", "60", "--view-px", "120", "--seed", "2", "-o", "hits", "--quiet",
+            "hits",
+            "make",
+            "meshes",
+            "--modality",
+            "grasp",
+            "--units",
+            "mm",
+            "--known-saliency",
+            "--pairs-per-mesh",
+            "60",
+            "--view-px",
+            "120",
+            "--seed",
+            "2",
+            "-o",
+            "hits",
+            "--quiet",
         ],
         d,
     );
@@ -157,7 +178,14 @@ fn hits_round_trip_trains_like_the_answers_themselves() {
             .iter()
             .map(|&i| {
                 let im = &m.images[i];
-                Some(answer(w, Setting::Qualification, sal(im.mesh), im.a, im.b, &mut rng))
+                Some(answer(
+                    w,
+                    Setting::Qualification,
+                    sal(im.mesh),
+                    im.a,
+                    im.b,
+                    &mut rng,
+                ))
             })
             .collect();
         let score = m
@@ -190,7 +218,9 @@ fn hits_round_trip_trains_like_the_answers_themselves() {
                 .items
                 .iter()
                 .zip(&answers)
-                .filter(|&(&i, a)| m.images[i].role == Role::Control && right(&m.images[i], a.unwrap()))
+                .filter(|&(&i, a)| {
+                    m.images[i].role == Role::Control && right(&m.images[i], a.unwrap())
+                })
                 .count();
             if qualified[wi] && controls >= 3 {
                 for (s, &i) in hit.items.iter().enumerate() {
@@ -209,7 +239,16 @@ fn hits_round_trip_trains_like_the_answers_themselves() {
     }
     std::fs::write(d.join("results.csv"), results_csv(&m, &submitted)).unwrap();
     let report = tactile(
-        &["hits", "ingest", "results.csv", "--hits", "hits", "-o", "ingested.jsonl", "--quiet"],
+        &[
+            "hits",
+            "ingest",
+            "results.csv",
+            "--hits",
+            "hits",
+            "-o",
+            "ingested.jsonl",
+            "--quiet",
+        ],
         d,
     );
     eprintln!("{report}");
@@ -246,7 +285,13 @@ fn hits_round_trip_trains_like_the_answers_themselves() {
             .iter()
             .map(|l| {
                 let c = &l.comparison;
-                (c.mesh.clone(), c.a, c.b, c.relation == rankings::Relation::More, c.worker.clone())
+                (
+                    c.mesh.clone(),
+                    c.a,
+                    c.b,
+                    c.relation == rankings::Relation::More,
+                    c.worker.clone(),
+                )
             })
             .collect();
         k.sort();
@@ -254,9 +299,31 @@ fn hits_round_trip_trains_like_the_answers_themselves() {
     };
     assert_eq!(key("ingested.jsonl"), key("direct.jsonl"));
 
-    let train = ["--passes", "20", "--optimizer", "adam", "--seed", "4", "--quiet"];
-    tactile(&[&["train", "ingested.jsonl", "-o", "ingested.model.json"], &train[..]].concat(), d);
-    tactile(&[&["train", "direct.jsonl", "-o", "direct.model.json"], &train[..]].concat(), d);
+    let train = [
+        "--passes",
+        "20",
+        "--optimizer",
+        "adam",
+        "--seed",
+        "4",
+        "--quiet",
+    ];
+    tactile(
+        &[
+            &["train", "ingested.jsonl", "-o", "ingested.model.json"],
+            &train[..],
+        ]
+        .concat(),
+        d,
+    );
+    tactile(
+        &[
+            &["train", "direct.jsonl", "-o", "direct.model.json"],
+            &train[..],
+        ]
+        .concat(),
+        d,
+    );
     let e_hits = held_out_error(d, "ingested.model.json", &held);
     let e_direct = held_out_error(d, "direct.model.json", &held);
     eprintln!("held-out error: through HITs {e_hits:.4}, direct {e_direct:.4}");
