@@ -27,6 +27,9 @@ pub fn exit_code(err: &anyhow::Error) -> i32 {
             || c.is::<meshio::ReadError>()
             || c.is::<mesh::MeshError>()
             || c.is::<label::LabelError>()
+            || c.is::<rankings::RankingsError>()
+            || c.is::<saliency::SaliencyError>()
+            || c.is::<saliency::ModelError>()
     });
     if input { 2 } else { 1 }
 }

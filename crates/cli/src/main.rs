@@ -2,11 +2,13 @@
 //! (units, file names in messages), calls the library stages, writes outputs atomically, and maps
 //! errors to exit codes: 0 success, 2 bad input or usage, 1 any other failure.
 
+mod colormap;
 mod commands;
 mod errors;
 mod fsutil;
 mod input;
 mod pathutil;
+mod model_arg;
 mod saliency_file;
 mod ui;
 
@@ -34,6 +36,16 @@ enum Command {
     Label(commands::label::Args),
     /// Crowd rankings through Mechanical Turk: `hits make` and `hits ingest`.
     Hits(commands::hits::Args),
+    /// Papercraft nets (paper 7.1): simplify, cluster saliency onto paper stocks, unfold, and
+    /// write one SVG per page per stock plus report.json into DIR.
+    Papercraft(commands::papercraft::Args),
+    /// Learn a saliency model from pairwise comparisons (a rankings file); write the model and
+    /// its loss curve.
+    Train(commands::train::Args),
+    /// Per-vertex saliency and confidence of a mesh with a model; CSV, PLY or JSON.
+    Saliency(commands::saliency::Args),
+    /// Each view's depth image and per-pixel saliency as PNG (paper figure 10).
+    Views(commands::views::Args),
 }
 
 fn main() {
@@ -44,6 +56,10 @@ fn main() {
         Command::Repair(a) => commands::repair::run(a, &ui),
         Command::Label(a) => commands::label::run(a, &ui),
         Command::Hits(a) => commands::hits::run(a, &ui),
+        Command::Papercraft(a) => commands::papercraft::run(a, &ui),
+        Command::Train(a) => commands::train::run(a, &ui),
+        Command::Saliency(a) => commands::saliency::run(a, &ui),
+        Command::Views(a) => commands::views::run(a, &ui),
     };
     if let Err(err) = result {
         eprintln!("error: {err:#}");
