@@ -10,7 +10,7 @@ SHARED_MESHES ?= $(abspath ../shared/meshes)
 TACTILE := target/release/tactile
 OUT ?= out
 
-APT_PACKAGES := prusa-slicer admesh librsvg2-bin chromium chromium-driver blender xvfb
+APT_PACKAGES := prusa-slicer admesh librsvg2-bin chromium chromium-driver blender python3-numpy xvfb nodejs
 PIP_PACKAGES := lib3mf
 
 .PHONY: all build demo test test-deps bench bench-peers lint data profiles clean
@@ -21,10 +21,15 @@ build:
 	$(CARGO) build --release --locked
 
 # The main job on a bundled example with the bundled default profile.
+# Until the saliency engine lands, the print demo's saliency is a stand-in written beside the
+# generated mesh (a bump around the middle of the handle, a function of position only).
 demo: build
 	@mkdir -p $(OUT)/demo
-	$(TACTILE) shapes mug --seed 1 -o $(OUT)/demo/mug.obj
-	$(TACTILE) info $(OUT)/demo/mug.obj --units mm
+	$(CARGO) run --release --locked -q -p testmeshes --example print_demo -- $(OUT)/demo
+	$(TACTILE) print $(OUT)/demo/screwdriver.obj --units mm \
+	  --saliency $(OUT)/demo/screwdriver-saliency.csv \
+	  --materials profiles/materials/tpu-petg-pla.toml -o $(OUT)/demo/print
+	@echo "3MF for PrusaSlicer: $(OUT)/demo/print/screwdriver.3mf (one STL per part and report.json beside it)"
 
 # Installs what the tests drive, when missing. As root it uses apt and pip; otherwise it lists
 # what is missing and the tests that need it skip with a message.
@@ -42,6 +47,14 @@ test-deps:
 	    if [ "$$(id -u)" = 0 ] || [ -n "$$VIRTUAL_ENV" ]; then python3 -m pip install -q $$p; \
 	    else echo "python package $$p missing: its tests will be skipped"; fi; }; \
 	done
+	@# Tests drive the system Chromium through playwright-core (no browser download) and run the
+	@# Khronos glTF validator; they are skipped with a note when these cannot be installed.
+	@if [ ! -d tools/js/node_modules/playwright-core ] || [ ! -d tools/js/node_modules/gltf-validator ]; then \
+	  if command -v npm >/dev/null 2>&1; then \
+	    (cd tools/js && npm install --no-audit --no-fund --silent) \
+	      || echo "tools/js not installed: the browser and glTF-validator tests will be skipped"; \
+	  else echo "npm missing: the browser and glTF-validator tests will be skipped"; fi; \
+	fi
 
 test: test-deps
 	TACTILE_SHARED_MESHES=$(SHARED_MESHES) $(CARGO) test --release --locked --workspace
@@ -59,9 +72,10 @@ lint:
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --workspace --all-targets --locked -- -D warnings
 
-# Regenerates the simulated-crowd training data (deterministic) under data/.
+# Regenerates the simulated-crowd training data (deterministic) under data/: per modality a
+# rankings file, its meshes and their latent saliency, and data/summary.json.
 data: build
-	@echo "data generation arrives with the shapes issue"
+	$(TACTILE) crowd --out data --seed 1 --force
 
 # Trains the default grasp, press and touch profiles from data/ (bit-for-bit reproducible).
 profiles: build

@@ -46,6 +46,18 @@ enum Command {
     Saliency(commands::saliency::Args),
     /// Each view's depth image and per-pixel saliency as PNG (paper figure 10).
     Views(commands::views::Args),
+    /// Multi-material print from per-vertex saliency: softer material where the hand grasps;
+    /// writes a 3MF, one STL per part and report.json into DIR.
+    Print(commands::print::Args),
+    /// Draw the saliency map or a rendering suggestion (heat, clusters, wear, grip) to PNG, or
+    /// export it as PLY with vertex colours or binary glTF with a material per cluster.
+    Render(commands::render::Args),
+    /// Write the material-suggestion report: one self-contained HTML file.
+    Report(commands::report::Args),
+    /// Write one procedural object of a training family (parts as OBJ groups); --list lists them.
+    Shapes(commands::shapes::Args),
+    /// Make the simulated crowd's training data: rankings and meshes per modality.
+    Crowd(commands::crowd::Args),
 }
 
 fn main() {
@@ -60,6 +72,11 @@ fn main() {
         Command::Train(a) => commands::train::run(a, &ui),
         Command::Saliency(a) => commands::saliency::run(a, &ui),
         Command::Views(a) => commands::views::run(a, &ui),
+        Command::Print(a) => commands::print::run(a, &ui),
+        Command::Render(a) => commands::render::run(a, &ui),
+        Command::Report(a) => commands::report::run(a, &ui),
+        Command::Shapes(a) => commands::shapes::run(a, &ui),
+        Command::Crowd(a) => commands::crowd::run(a, &ui),
     };
     if let Err(err) = result {
         eprintln!("error: {err:#}");

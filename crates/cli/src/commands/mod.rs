@@ -1,8 +1,13 @@
+pub mod crowd;
 pub mod hits;
 pub mod info;
 pub mod label;
 pub mod papercraft;
+pub mod print;
+pub mod render;
 pub mod repair;
+pub mod report;
 pub mod saliency;
+pub mod shapes;
 pub mod train;
 pub mod views;
