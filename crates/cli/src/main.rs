@@ -7,8 +7,8 @@ mod commands;
 mod errors;
 mod fsutil;
 mod input;
-mod pathutil;
 mod model_arg;
+mod pathutil;
 mod saliency_file;
 mod ui;
 

@@ -1,20 +1,13 @@
-//! The crowd round trip (issue 9): `tactile hits make` on generated shapes, a results CSV written
-//! by the simulated crowd's workers (`crowd` crate: diligent ones with perception noise, careless
-//! and spammers at random), `tactile
-//! hits ingest`, then `tactile train`: the model's held-out error is within 2 points of a model
-//! trained on the same answers written to a rankings file directly (filtered by the simulation's
-//! own knowledge of who is careless, not by reading the results back).
+//! The crowd round trip (issue 9): `tactile hits make` on generated shapes (`shapes` crate, with
+//! their latent saliency beside them for the known answers), a results CSV written by the
+//! simulated crowd's workers (`crowd` crate: diligent ones with perception noise, careless ones
+//! and spammers clicking at random), `tactile hits ingest`, then `tactile train`: the model's
+//! held-out error is within 2 points of a model trained on the same answers written to a rankings
+//! file directly (the simulation scores its own answers against the latent truth instead of
+//! reading the results back through the manifest).
 //!
 //! Held-out error: the share of vertex pairs on unseen shapes, at least 0.3 apart in latent
 //! saliency, that the model orders wrongly.
-//!
-//! PENDING: this file lives in `tests/pending/` (which cargo does not build) until the `shapes`
-//! and `crowd` crates (issue 4, branch `shapes`) and `tactile train` / `tactile saliency`
-//! (issue 3, branch `saliency`) are on main. Then move it to `crates/cli/tests/` as it is: the
-//! `shapes` branch makes `shapes`, `crowd`, `rand` and `rand_chacha` dependencies of the CLI
-//! package, so it needs no new dev-dependencies. Checked on a scratch merge of the `saliency` and
-//! `shapes` branches (at bc78d82 and a7a3594): passes in 14 s; 54 HIT assignments, 29.6%
-//! rejected; held-out error 14.05% through the HITs and 14.05% direct.
 
 mod label_support;
 
@@ -23,7 +16,6 @@ use hits::results::{Submitted, results_csv};
 use hits::{Answer, Manifest, Role};
 use label_support::TACTILE;
 use rand::{RngExt, SeedableRng};
-
 use std::path::Path;
 use std::process::Command;
 
