@@ -50,6 +50,7 @@ fn inputs() -> Vec<MeshInput> {
                 mesh,
                 size_text: Some("Real size: 12.0 x 8.0 x 6.0 cm".into()),
                 saliency: Some(saliency),
+                up: Vec3::Y,
             }
         })
         .collect()
@@ -71,9 +72,11 @@ fn plan_three_meshes(b: divan::Bencher) {
 fn draw_one_image(b: divan::Bencher) {
     let inputs = inputs();
     let m = hits::plan(&inputs, &[], &MakeOptions::default(), &progress::Silent).unwrap();
-    let meshes: Vec<mesh::Mesh> = inputs.iter().map(|i| i.mesh.clone()).collect();
-    let normals: Vec<Vec<Vec3>> = meshes.iter().map(mesh::normals::vertex_normals).collect();
+    let prepared: Vec<hits::picture::Prepared> = inputs
+        .iter()
+        .map(|i| hits::picture::Prepared::new(&i.mesh, i.up))
+        .collect();
     let o = hits::picture::PictureOptions::default();
     let i = m.hits[0].items[0];
-    b.bench(|| hits::draw_image(&m, &meshes, &normals, i, &o).0.len());
+    b.bench(|| hits::draw_image(&m, &prepared, i, &o).0.len());
 }

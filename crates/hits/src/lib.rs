@@ -31,29 +31,18 @@ pub use ingest::{IngestOptions, KeptAnswer, Report, ResultsFile, ingest};
 pub use manifest::{Answer, Manifest, Role};
 pub use plan::{MakeOptions, MeshInput, plan};
 
-use glam::Vec3;
-use mesh::Mesh;
-use picture::{MarkerSpot, PictureOptions};
+use picture::{MarkerSpot, PictureOptions, Prepared};
 
 /// Draws image `i` of a manifest: the PNG bytes and where A and B landed in each view.
-/// `normals` are the meshes' vertex normals (`mesh::normals::vertex_normals`).
+/// `prepared` holds one [`Prepared`] per manifest mesh.
 pub fn draw_image(
     m: &Manifest,
-    meshes: &[Mesh],
-    normals: &[Vec<Vec3>],
+    prepared: &[Prepared],
     i: usize,
     o: &PictureOptions,
 ) -> (Vec<u8>, [[MarkerSpot; 2]; 2]) {
     let im = &m.images[i];
     let caption = m.meshes[im.mesh].size_text.as_deref();
-    let (pic, spots) = picture::pair_image(
-        &meshes[im.mesh],
-        &normals[im.mesh],
-        im.views,
-        im.a,
-        im.b,
-        caption,
-        o,
-    );
+    let (pic, spots) = picture::pair_image(&prepared[im.mesh], im.views, im.a, im.b, caption, o);
     (pic.to_png(), spots)
 }

@@ -64,6 +64,13 @@ pub struct MeshEntry {
     pub vertices: usize,
     /// The size caption drawn on its images, when its units were known.
     pub size_text: Option<String>,
+    /// Its up axis (screen up in its images).
+    #[serde(default = "y_up")]
+    pub up: [f32; 3],
+}
+
+fn y_up() -> [f32; 3] {
+    [0.0, 1.0, 0.0]
 }
 
 /// One image.

@@ -5,8 +5,10 @@
 //! to their area (so dense tessellation does not crowd the pairs), both must be visible together
 //! in at least one of the fourteen views, and they must be at least
 //! [`PairOptions::min_separation`] of the bounding radius apart, so the two markers never overlap.
-//! The first view is the one that faces both vertices best; the second is at least 60 degrees
-//! away and shows as many of the two as possible, so the shape can be read in depth.
+//! The first view is the one that faces both vertices best and shows them far apart (the score is
+//! the smaller of the two facing cosines plus half their on-screen distance over the bounding
+//! diameter, so an end-on view of a long handle loses to a side view); the second is at least 60
+//! degrees away and shows as many of the two as possible, so the shape can be read in depth.
 
 use crate::views;
 use glam::Vec3;
@@ -40,16 +42,26 @@ pub struct MeshViews {
     pub normals: Vec<Vec3>,
     pub areas: Vec<f64>,
     pub radius: f32,
+    pub positions: Vec<Vec3>,
 }
 
 impl MeshViews {
-    pub fn new(mesh: &Mesh, px: u32) -> MeshViews {
+    /// Visibility at `px` x `px` pixels, with `up` (the mesh's up axis) as screen up.
+    pub fn new(mesh: &Mesh, px: u32, up: Vec3) -> MeshViews {
         MeshViews {
-            visible: views::visibility(mesh, px),
+            visible: views::visibility(mesh, px, up),
             normals: mesh::normals::vertex_normals(mesh),
             areas: mesh::normals::vertex_areas(mesh),
             radius: views::framing(&mesh.positions).1,
+            positions: mesh.positions.clone(),
         }
+    }
+
+    /// The distance between two vertices on screen in view `v`, over the bounding diameter.
+    fn spread(&self, v: usize, a: u32, b: u32) -> f32 {
+        let d = self.positions[a as usize] - self.positions[b as usize];
+        let dir = views::directions()[v];
+        (d - dir * d.dot(dir)).length() / (2.0 * self.radius)
     }
 
     /// How well view `v` faces vertex `i` (cosine; negative when facing away).
@@ -71,11 +83,11 @@ impl MeshViews {
     pub fn choose_views(&self, a: u32, b: u32) -> Option<[usize; 2]> {
         let dirs = views::directions();
         let both = |v: usize| self.visible[v][a as usize] && self.visible[v][b as usize];
-        let first = (0..dirs.len()).filter(|&v| both(v)).max_by(|&x, &y| {
-            let fx = self.facing(x, a).min(self.facing(x, b));
-            let fy = self.facing(y, a).min(self.facing(y, b));
-            fx.total_cmp(&fy).then(y.cmp(&x))
-        })?;
+        let first_score =
+            |v: usize| self.facing(v, a).min(self.facing(v, b)) + 0.5 * self.spread(v, a, b);
+        let first = (0..dirs.len())
+            .filter(|&v| both(v))
+            .max_by(|&x, &y| first_score(x).total_cmp(&first_score(y)).then(y.cmp(&x)))?;
         let score = |v: usize| {
             let shown = self.visible[v][a as usize] as u32 + self.visible[v][b as usize] as u32;
             (shown, self.facing(v, a) + self.facing(v, b))
@@ -183,7 +195,7 @@ mod tests {
     #[test]
     fn pairs_are_distinct_separated_and_shown_together() {
         let m = sphere();
-        let mv = MeshViews::new(&m, 200);
+        let mv = MeshViews::new(&m, 200, Vec3::Y);
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
         let pairs = sample_pairs(
             &m,
@@ -219,7 +231,7 @@ mod tests {
     #[test]
     fn the_first_view_faces_both_vertices() {
         let m = sphere();
-        let mv = MeshViews::new(&m, 200);
+        let mv = MeshViews::new(&m, 200, Vec3::Y);
         // Two vertices near the +X side of the equator: the +X view faces both best.
         let near = |target: Vec3| {
             (0..m.positions.len())

@@ -33,6 +33,8 @@ pub struct MeshInput {
     pub size_text: Option<String>,
     /// A trusted saliency map (one value per vertex) to draw obvious known pairs from.
     pub saliency: Option<Vec<f32>>,
+    /// The mesh's up axis (unit): screen up in its images.
+    pub up: glam::Vec3,
 }
 
 /// Settings for [`plan`].
@@ -138,7 +140,7 @@ pub fn plan(
     let mv: Vec<MeshViews> = meshes
         .par_iter()
         .map(|m| {
-            let v = MeshViews::new(&m.mesh, o.view_px);
+            let v = MeshViews::new(&m.mesh, o.view_px, m.up);
             progress.advance(1);
             v
         })
@@ -299,6 +301,7 @@ pub fn plan(
                 sha256: m.sha256.clone(),
                 vertices: m.mesh.positions.len(),
                 size_text: m.size_text.clone(),
+                up: m.up.to_array(),
             })
             .collect(),
         images: images.list,

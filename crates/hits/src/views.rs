@@ -3,7 +3,8 @@
 //! Fourteen directions (the same set the saliency engine's views use, paper section 4.1): the six
 //! axis directions and the eight cube corners. Every view frames the mesh's bounding sphere (about
 //! the bounding-box centre) with a 5% margin, so both views of an image share one scale. Screen up
-//! is world +Y, or +Z when looking along Y.
+//! is the mesh's up axis (`--up`: +Y for OBJ, PLY and OFF files, +Z for STL, as `tactile render`),
+//! or another axis when looking along it.
 //!
 //! A vertex is visible in a view when, at its pixel or one of those around it (within one output
 //! pixel), nothing in the z-buffer is nearer than the vertex by more than a tolerance: two output
@@ -46,10 +47,10 @@ pub fn framing(positions: &[Vec3]) -> (Vec3, f32) {
     (c, r.max(1e-3))
 }
 
-/// The camera of view `v` for a `px` x `px` image.
-pub fn camera(positions: &[Vec3], v: usize, px: u32) -> Camera {
+/// The camera of view `v` for a `px` x `px` image, with `up` (the mesh's up axis) as screen up.
+pub fn camera(positions: &[Vec3], v: usize, px: u32, up: Vec3) -> Camera {
     let (c, r) = framing(positions);
-    Camera::fit_sphere(c, r, directions()[v], Vec3::Y, px, px, 0.05)
+    Camera::fit_sphere(c, r, directions()[v], up, px, px, 0.05)
 }
 
 /// Projects and rasterizes a mesh for one camera.
@@ -84,13 +85,13 @@ pub fn visible(z: &ZBuffer, q: Vec3, tol: f32, reach: i64) -> bool {
     false
 }
 
-/// For every view, which vertices it shows (rendered at `px` x `px`).
-pub fn visibility(mesh: &Mesh, px: u32) -> Vec<Vec<bool>> {
+/// For every view, which vertices it shows (rendered at `px` x `px`, `up` as screen up).
+pub fn visibility(mesh: &Mesh, px: u32, up: Vec3) -> Vec<Vec<bool>> {
     let (_, r) = framing(&mesh.positions);
     let tol = tolerance(r, px);
     (0..directions().len())
         .map(|v| {
-            let cam = camera(&mesh.positions, v, px);
+            let cam = camera(&mesh.positions, v, px, up);
             let (screen, z) = zbuffer(mesh, &cam);
             screen.iter().map(|&q| visible(&z, q, tol, 1)).collect()
         })
@@ -133,7 +134,7 @@ mod tests {
     #[test]
     fn front_corners_are_visible_and_the_hidden_cube_is_not() {
         let m = cubes();
-        let vis = visibility(&m, 200);
+        let vis = visibility(&m, 200, Vec3::Y);
         // View 6 looks from the (+, +, +) corner: that corner shows, the opposite one (hidden
         // behind the cube's centre) does not.
         assert!(vis[6][7]);

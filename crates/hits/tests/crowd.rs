@@ -59,6 +59,7 @@ fn inputs() -> Vec<MeshInput> {
             path: format!("shape{i}.obj"),
             sha256: rankings::sha256_hex(format!("shape{i}").as_bytes()),
             saliency: Some(height_saliency(&mesh)),
+            up: Vec3::Y,
             size_text: None,
             mesh,
         }

@@ -55,6 +55,8 @@ fn post_label_round_trip(b: divan::Bencher) {
             sha256: rankings::sha256_hex(b"mesh"),
             mesh: mesh::Mesh::new(positions, faces, None).unwrap(),
             size_known: false,
+            up: glam::Vec3::Y,
+            front: glam::Vec3::Z,
         }],
         options: label::Options::default(),
     };

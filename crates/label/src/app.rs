@@ -161,6 +161,8 @@ impl App {
                     "size_text": m.size_known.then(|| prompt::size_text(size)),
                     "center": center.to_array(),
                     "radius": radius,
+                    "up": m.up.to_array(),
+                    "front": m.front.to_array(),
                 })
             })
             .collect();

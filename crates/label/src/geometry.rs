@@ -65,7 +65,7 @@ fn argmax(values: impl Iterator<Item = f32>) -> usize {
 
 /// The centre of the bounding box and the radius of the sphere about it that holds every
 /// vertex (mm). The page's first view frames this sphere like `raster::Camera::fit_sphere` with
-/// a 5% margin, looking along -Z with +Y up.
+/// a 5% margin, looking at the mesh's front with its up axis on top.
 pub fn framing(positions: &[Vec3]) -> (Vec3, f32) {
     let b = mesh::bounding_box(positions);
     let c = if b.is_empty() { Vec3::ZERO } else { b.center() };

@@ -11,8 +11,9 @@
 //!   every triangle and taking the nearest corner of the front-most hit, keys A, B, S, U, N, P.
 //! - Vertices are in the canonical numbering (`meshio::read_canonical`), like every rankings file.
 //!
-//! What is not in the paper and is a choice made here: the page's first view (orthographic, along
-//! -Z with +Y up, framing the bounding sphere about the box centre with a 5% margin), the coverage
+//! What is not in the paper and is a choice made here: the page's first view (orthographic, from
+//! the mesh's front with its up axis on top, framing the bounding sphere about the box centre with
+//! a 5% margin, like `raster::Camera::fit_sphere`), the coverage
 //! hint ([`geometry::coverage_regions`], 12 areas by default) and the per-mesh goal (50 labels by
 //! default) after which the page suggests moving to the next mesh.
 
@@ -39,6 +40,10 @@ pub struct SessionMesh {
     pub mesh: mesh::Mesh,
     /// Whether the mesh's units are known (given with `--units`), so its size can be shown.
     pub size_known: bool,
+    /// The mesh's up axis and the direction towards a viewer in front of it (unit, orthogonal):
+    /// the page's first view looks at its front with up on top.
+    pub up: glam::Vec3,
+    pub front: glam::Vec3,
 }
 
 /// Settings of a session.

@@ -66,6 +66,8 @@ fn start_with(read_timeout: Duration) -> Fixture {
             sha256: rankings::sha256_hex(b"sphere"),
             mesh: sphere(2),
             size_known: true,
+            up: Vec3::Y,
+            front: Vec3::Z,
         }],
         options: label::Options {
             limits: label::http::Limits {

@@ -67,6 +67,10 @@ pub struct MakeArgs {
     /// Pixels across each of the two views of an image.
     #[arg(long, default_value_t = 400, value_name = "PX")]
     pub view_px: u32,
+    /// Which axis points up in the mesh files (screen up in the images): auto is Z for STL
+    /// files, Y for the others.
+    #[arg(long, value_enum, default_value = "auto")]
+    pub up: crate::commands::render::Up,
     /// Units of the meshes. With a unit given (not auto) images show the real size.
     #[command(flatten)]
     pub units: UnitsArg,
@@ -169,12 +173,14 @@ fn make(a: MakeArgs, ui: &Ui) -> Result<()> {
             None
         };
         let size = mesh::bounding_box(&input.mesh.positions).size();
+        let up = crate::commands::label::frame(a.up, input.format).up;
         inputs.push(hits::MeshInput {
             path: relative_to_dir(&a.out, f)?,
             sha256: input.sha256,
             size_text: size_known.then(|| label::prompt::size_caption(size)),
             mesh: input.mesh,
             saliency,
+            up,
         });
     }
     if a.known_saliency && inputs.iter().all(|m| m.saliency.is_none()) {
@@ -203,8 +209,10 @@ fn make(a: MakeArgs, ui: &Ui) -> Result<()> {
         hits::plan(&inputs, &known, &options, &bar).map_err(|e| bad_input(e.to_string()))?;
 
     // Images, in parallel, in chunks so memory stays bounded.
-    let meshes: Vec<mesh::Mesh> = inputs.iter().map(|m| m.mesh.clone()).collect();
-    let normals: Vec<Vec<glam::Vec3>> = meshes.iter().map(mesh::normals::vertex_normals).collect();
+    let prepared: Vec<hits::picture::Prepared> = inputs
+        .par_iter()
+        .map(|m| hits::picture::Prepared::new(&m.mesh, m.up))
+        .collect();
     let picture = PictureOptions {
         view_px: a.view_px,
         ..PictureOptions::default()
@@ -216,7 +224,7 @@ fn make(a: MakeArgs, ui: &Ui) -> Result<()> {
         let drawn: Vec<(Vec<u8>, _)> = (start..end)
             .into_par_iter()
             .map(|i| {
-                let d = hits::draw_image(&manifest, &meshes, &normals, i, &picture);
+                let d = hits::draw_image(&manifest, &prepared, i, &picture);
                 bar.advance(1);
                 d
             })

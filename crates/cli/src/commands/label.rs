@@ -1,6 +1,7 @@
 //! `tactile label MESH... --modality NAME --out labels.jsonl [--port P]`: the direct-selection
 //! labelling tool (paper figure 2c) as a page on this computer. See the `label` crate.
 
+use crate::commands::render::Up;
 use crate::errors::bad_input;
 use crate::input::{UnitsArg, UnitsChoice, load_mesh};
 use crate::pathutil::relative_to_dir;
@@ -31,9 +32,23 @@ pub struct Args {
     /// Replaces the modality's question on the page.
     #[arg(long, value_name = "TEXT")]
     pub question: Option<String>,
+    /// Which axis points up in the mesh files (the page's first view looks at the front with
+    /// up on top): auto is Z for STL files, Y for the others.
+    #[arg(long, value_enum, default_value = "auto")]
+    pub up: Up,
     /// Units of the meshes. With a unit given (not auto) the page shows each object's real size.
     #[command(flatten)]
     pub units: UnitsArg,
+}
+
+/// The up and front axes `--up` gives a mesh file (as `tactile render` reads them).
+pub fn frame(up: Up, format: meshio::Format) -> render::Frame {
+    match up {
+        Up::Y => render::Frame::Y_UP,
+        Up::Z => render::Frame::Z_UP,
+        Up::Auto if format == meshio::Format::Stl => render::Frame::Z_UP,
+        Up::Auto => render::Frame::Y_UP,
+    }
 }
 
 pub fn run(args: Args, ui: &Ui) -> Result<()> {
@@ -67,6 +82,7 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
     let mut meshes = Vec::new();
     for path in &args.meshes {
         let input = load_mesh(path, args.units.units, ui)?;
+        let f = frame(args.up, input.format);
         let rankings_path = relative_to_dir(&out_dir, path)?;
         if let Some(m) = meshes
             .iter()
@@ -87,6 +103,8 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
             sha256: input.sha256,
             mesh: input.mesh,
             size_known,
+            up: f.up,
+            front: f.front,
         });
     }
     if !size_known {

@@ -56,14 +56,16 @@
 
   // ---------------------------------------------------------------- camera
   // Orthographic, like raster::Camera: screen x = w/2 + (p-t).right * s, y = h/2 - (p-t).up * s,
-  // s = h / (2 half). The first view frames the bounding sphere as Camera::fit_sphere with a 5%
-  // margin, looking along -Z (eye direction +Z) with +Y up.
+  // s = h / (2 half), right = up x eye. The first view frames the bounding sphere as
+  // Camera::fit_sphere with a 5% margin, looking at the mesh's front (eye direction = front) with
+  // its up axis on top.
   function resetCamera() {
     const m = state.session.meshes[state.mesh];
     const w = canvas.clientWidth, h = canvas.clientHeight;
     const aspect = w / h;
+    const eye = norm(m.front), right = norm(cross(m.up, eye)), up = norm(cross(eye, right));
     state.cam = {
-      target: m.center.slice(), eye: [0, 0, 1], up: [0, 1, 0], right: [1, 0, 0],
+      target: m.center.slice(), eye, up, right,
       half: Math.max(m.radius / 0.9 / Math.min(aspect, 1), 1e-6), radius: m.radius,
     };
     draw();
