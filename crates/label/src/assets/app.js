@@ -136,13 +136,16 @@
   let prog = null, buffers = null;
   const VS = `#version 300 es
   in vec3 pos; in vec3 nrm; in vec3 col;
-  uniform mat4 vp; uniform vec3 eye; uniform float pointSize; uniform float zBias;
+  uniform mat4 vp; uniform vec3 eye; uniform vec3 key; uniform float pointSize; uniform float zBias;
   out vec3 vcol; out float shade;
   void main() {
     gl_Position = vp * vec4(pos, 1.0);
     gl_Position.z -= zBias;
     gl_PointSize = pointSize;
-    shade = 0.3 + 0.7 * abs(dot(normalize(nrm), eye));
+    // A key light from the upper left (fixed to the camera) and a head light; two-sided.
+    vec3 n = normalize(nrm);
+    if (dot(n, eye) < 0.0) n = -n;
+    shade = 0.22 + 0.5 * max(dot(n, key), 0.0) + 0.33 * max(dot(n, eye), 0.0);
     vcol = col;
   }`;
   const FS = `#version 300 es
@@ -241,7 +244,9 @@
     };
     attr('pos', buffers.pos); attr('nrm', buffers.nrm); attr('col', buffers.col);
     gl.uniformMatrix4fv(gl.getUniformLocation(prog, 'vp'), false, viewProj());
-    gl.uniform3fv(gl.getUniformLocation(prog, 'eye'), state.cam.eye);
+    const c = state.cam;
+    gl.uniform3fv(gl.getUniformLocation(prog, 'eye'), c.eye);
+    gl.uniform3fv(gl.getUniformLocation(prog, 'key'), norm(add(add(mul(c.eye, 0.8), mul(c.up, 0.5)), mul(c.right, -0.35))));
     const solid = gl.getUniformLocation(prog, 'solid');
     const size = gl.getUniformLocation(prog, 'pointSize');
     const bias = gl.getUniformLocation(prog, 'zBias');
