@@ -8,6 +8,7 @@ mod errors;
 mod fsutil;
 mod input;
 mod model_arg;
+mod pathutil;
 mod rankings_input;
 mod saliency_file;
 mod ui;
@@ -32,6 +33,10 @@ enum Command {
     Info(commands::info::Args),
     /// Weld, drop degenerate and duplicate faces, orient consistently and outward; write OUT.
     Repair(commands::repair::Args),
+    /// Label pairs of vertices in the browser (the direct-selection tool); writes rankings.
+    Label(commands::label::Args),
+    /// Crowd rankings through Mechanical Turk: `hits make` and `hits ingest`.
+    Hits(commands::hits::Args),
     /// Papercraft nets (paper 7.1): simplify, cluster saliency onto paper stocks, unfold, and
     /// write one SVG per page per stock plus report.json and report.html into DIR.
     Papercraft(commands::papercraft::Args),
@@ -65,6 +70,8 @@ fn main() {
     let result = match cli.command {
         Command::Info(a) => commands::info::run(a, &ui),
         Command::Repair(a) => commands::repair::run(a, &ui),
+        Command::Label(a) => commands::label::run(a, &ui),
+        Command::Hits(a) => commands::hits::run(a, &ui),
         Command::Papercraft(a) => commands::papercraft::run(a, &ui),
         Command::Train(a) => commands::train::run(a, &ui),
         Command::Eval(a) => commands::eval::run(a, &ui),
