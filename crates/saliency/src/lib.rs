@@ -136,6 +136,7 @@ pub fn pack_model(
         patch_pairs_per_pass: trained.patch_pairs_per_pass,
         optimizer: options.optimizer,
         learning_rate: options.learning_rate,
+        final_lr_fraction: options.final_lr_fraction,
         batch: options.batch,
         c: options.loss.c,
         margin: options.loss.margin,

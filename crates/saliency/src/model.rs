@@ -86,6 +86,9 @@ pub struct TrainingInfo {
     pub patch_pairs_per_pass: usize,
     pub optimizer: Optimizer,
     pub learning_rate: f32,
+    /// See [`crate::TrainOptions::final_lr_fraction`] (files without it trained at a constant rate).
+    #[serde(default = "one")]
+    pub final_lr_fraction: f32,
     pub batch: u32,
     pub c: f32,
     pub margin: f32,
@@ -97,6 +100,10 @@ pub struct TrainingInfo {
     pub final_loss: f64,
     pub loss_per_pass: Vec<f64>,
     pub error_per_pass: Vec<f64>,
+}
+
+fn one() -> f32 {
+    1.0
 }
 
 /// A trained saliency model for one modality.

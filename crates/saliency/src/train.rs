@@ -95,6 +95,9 @@ pub struct TrainOptions {
     pub loss: LossOptions,
     pub optimizer: Optimizer,
     pub learning_rate: f32,
+    /// The learning rate falls along a half cosine from `learning_rate` on the first pass to
+    /// this fraction of it on the last (default 1: constant, as the paper; not in the paper).
+    pub final_lr_fraction: f32,
     /// Passes over all comparisons (default 100: "at least 100 times", section 5).
     pub passes: u32,
     /// Patch pairs per batch (default 150; the paper uses 100 to 200).
@@ -124,6 +127,7 @@ impl Default for TrainOptions {
             loss: LossOptions::default(),
             optimizer: Optimizer::Paper,
             learning_rate: Optimizer::Paper.default_learning_rate(),
+            final_lr_fraction: 1.0,
             passes: 100,
             batch: 150,
             view_pairs: 8,
@@ -155,6 +159,12 @@ impl TrainOptions {
                 self.patch.side(),
                 self.patch.inputs()
             ));
+        }
+        if !(self.final_lr_fraction > 0.0 && self.final_lr_fraction <= 1.0) {
+            return Err(SaliencyError::Options(format!(
+                "final learning-rate fraction {}: give a number in (0, 1]",
+                self.final_lr_fraction
+            )));
         }
         if !(self.learning_rate > 0.0 && self.learning_rate.is_finite()) {
             return bad(format!(
@@ -479,6 +489,14 @@ pub fn train(
     let mut grad = net.zeros_like();
     progress.start("train", options.passes as u64);
     for pass in 0..options.passes {
+        let t = if options.passes > 1 {
+            pass as f32 / (options.passes - 1) as f32
+        } else {
+            0.0
+        };
+        let f = options.final_lr_fraction;
+        let lr = options.learning_rate
+            * (f + (1.0 - f) * 0.5 * (1.0 + (std::f32::consts::PI * t).cos()));
         let mut pairs = sample_pairs(pool, &used, options.view_pairs, &mut rng);
         pairs.shuffle(&mut rng);
         per_pass = pairs.len();
@@ -554,7 +572,7 @@ pub fn train(
             loss_sum += batch_loss;
             batches += 1;
             stats.add(&s);
-            opt.step(&mut net, &grad, options.learning_rate);
+            opt.step(&mut net, &grad, lr);
         }
         let loss = loss_sum / batches.max(1) as f64;
         let err = if stats.inequalities > 0 {

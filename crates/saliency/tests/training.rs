@@ -5,7 +5,9 @@
 
 use progress::Silent;
 use rankings::Relation;
+use saliency::pose::PoseMode;
 use saliency::synthetic::{Task, comparisons, handle_box};
+use saliency::views::ViewOptions;
 use saliency::{
     Comparison, InferOptions, Optimizer, TrainOptions, TrainingSource, train_model, vertex_saliency,
 };
@@ -27,13 +29,30 @@ fn training_set(seeds: &[u64], per_mesh: usize) -> (Vec<Task>, Vec<Comparison>) 
     (tasks, cmp)
 }
 
+/// How the held-out meshes are posed.
+#[derive(Clone, Copy)]
+enum Posed {
+    Upright,
+    /// Turned at random altogether.
+    Random,
+    /// +Y up (a quarter turn about X) after a random turn about up: a modelling tool's file.
+    YUp,
+}
+
 /// Held-out pairwise error: the share of (handle, body) vertex pairs of unseen meshes where
 /// the handle vertex does not come out more salient.
-fn held_out_error(model: &saliency::Model, seeds: &[u64], rotated: bool) -> f64 {
+fn held_out_error(model: &saliency::Model, seeds: &[u64], posed: Posed) -> f64 {
     let mut wrong = 0;
     let mut total = 0;
     for &s in seeds {
-        let t = handle_box(s, rotated);
+        let mut t = handle_box(s, matches!(posed, Posed::Random));
+        if let Posed::YUp = posed {
+            let q = saliency::pose::Up::PosY.to_z().inverse()
+                * glam::Quat::from_rotation_z(0.7 + s as f32);
+            for p in &mut t.mesh.positions {
+                *p = q * *p;
+            }
+        }
         let r = vertex_saliency(&t.mesh, model, &InferOptions::default(), &Silent).unwrap();
         for (a, b, rel) in comparisons(&t, 2000, 0.0, 77 + s) {
             assert_eq!(rel, Relation::More);
@@ -50,11 +69,16 @@ fn held_out_error(model: &saliency::Model, seeds: &[u64], rotated: bool) -> f64 
 fn training_on_a_handle_task_ranks_held_out_handles_first() {
     let (tasks, cmp) = training_set(&[1, 2, 3, 4], 250);
     let meshes: Vec<mesh::Mesh> = tasks.into_iter().map(|t| t.mesh).collect();
+    // The paper's pose handling (meshes as stored) with randomly rotated view sets.
     let options = TrainOptions {
         optimizer: Optimizer::adam(),
         learning_rate: 1e-3,
         passes: 20,
         seed: 3,
+        views: ViewOptions {
+            pose: PoseMode::AsIs,
+            ..ViewOptions::default()
+        },
         ..TrainOptions::default()
     };
     let t0 = Instant::now();
@@ -64,8 +88,8 @@ fn training_on_a_handle_task_ranks_held_out_handles_first() {
     };
     let (model, trained) = train_model(&meshes, &cmp, &options, &source, &Silent).unwrap();
     let secs = t0.elapsed().as_secs_f64();
-    let err = held_out_error(&model, &[100, 101], false);
-    let err_rotated = held_out_error(&model, &[102, 103], true);
+    let err = held_out_error(&model, &[100, 101], Posed::Upright);
+    let err_rotated = held_out_error(&model, &[102, 103], Posed::Random);
     eprintln!(
         "rotated held-out error {err_rotated:.4}; trained {} passes of {} patch pairs in {secs:.2} s; loss {:.3} -> {:.3}; training error {:.3}; held-out error {err:.4}",
         options.passes,
@@ -90,6 +114,10 @@ fn the_papers_batch_gradient_descent_learns_the_task_too() {
     let options = TrainOptions {
         passes: 20,
         seed: 3,
+        views: ViewOptions {
+            pose: PoseMode::AsIs,
+            ..ViewOptions::default()
+        },
         ..TrainOptions::default()
     };
     assert_eq!(options.optimizer, Optimizer::Paper);
@@ -99,13 +127,37 @@ fn the_papers_batch_gradient_descent_learns_the_task_too() {
         rankings_sha256: None,
     };
     let (model, trained) = train_model(&meshes, &cmp, &options, &source, &Silent).unwrap();
-    let err = held_out_error(&model, &[100, 101], false);
+    let err = held_out_error(&model, &[100, 101], Posed::Upright);
     eprintln!(
         "paper optimizer: loss {:.1} -> {:.1}, held-out error {err:.4}",
         trained.loss_per_pass[0],
         trained.loss_per_pass.last().unwrap()
     );
     assert!(err < 0.05, "held-out pairwise error {err}");
+}
+
+#[test]
+fn auto_up_carries_a_z_up_model_to_y_up_files_in_any_yaw() {
+    let (tasks, cmp) = training_set(&[1, 2, 3, 4], 250);
+    let meshes: Vec<mesh::Mesh> = tasks.into_iter().map(|t| t.mesh).collect();
+    let options = TrainOptions {
+        optimizer: Optimizer::adam(),
+        learning_rate: 1e-3,
+        passes: 20,
+        seed: 3,
+        ..TrainOptions::default()
+    };
+    assert_eq!(options.views.pose, PoseMode::AutoUp);
+    let source = TrainingSource {
+        modality: "grasp".into(),
+        rankings_sha256: None,
+    };
+    let (model, _) = train_model(&meshes, &cmp, &options, &source, &Silent).unwrap();
+    let upright = held_out_error(&model, &[100, 101], Posed::Upright);
+    let y_up = held_out_error(&model, &[100, 101], Posed::YUp);
+    eprintln!("auto-up: held-out error {upright:.4} upright, {y_up:.4} as +Y-up files");
+    assert!(upright < 0.05, "{upright}");
+    assert!(y_up < 0.05, "{y_up}");
 }
 
 fn small_run(seed: u64, rotations: u32, margin: f32) -> (Vec<u8>, saliency::Trained) {

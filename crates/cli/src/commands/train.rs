@@ -50,6 +50,10 @@ pub struct TrainSettings {
     /// Learning rate [default: 1e-4 for paper, 1e-3 for adam].
     #[arg(long)]
     pub lr: Option<f32>,
+    /// Let the learning rate fall along a half cosine to this fraction of --lr by the last pass
+    /// (1 = constant, the paper).
+    #[arg(long, default_value_t = 1.0, value_name = "F")]
+    pub final_lr: f32,
     /// Patch pairs per batch (the paper uses 100 to 200).
     #[arg(long, default_value_t = 150)]
     pub batch: u32,
@@ -208,6 +212,7 @@ impl TrainSettings {
             },
             optimizer,
             learning_rate: a.lr.unwrap_or(optimizer.default_learning_rate()),
+            final_lr_fraction: a.final_lr,
             passes: a.passes,
             batch: a.batch,
             view_pairs: a.view_pairs,
