@@ -13,7 +13,7 @@ OUT ?= out
 APT_PACKAGES := prusa-slicer admesh librsvg2-bin chromium chromium-driver blender python3-numpy xvfb nodejs
 PIP_PACKAGES := lib3mf
 
-.PHONY: all build demo test test-deps bench bench-peers lint data profiles clean
+.PHONY: all build demo test test-deps bench bench-peers lint data profiles figures clean
 
 all: build
 
@@ -79,9 +79,28 @@ lint:
 data: build
 	$(TACTILE) crowd --out data --seed 1 --force
 
-# Trains the default grasp, press and touch profiles from data/ (bit-for-bit reproducible).
+# Trains the default grasp, press and touch profiles from data/ (bit-for-bit reproducible: the
+# data and the training are deterministic for their seeds). Settings beyond the paper's: Adam
+# at 3e-4 for 200 passes (the paper's descent at 1e-4 learns far slower on this data), meshes
+# put with their up on screen up (auto-up), and two random turns about up per mesh.
+PROFILE_FLAGS := --optimizer adam --lr 3e-4 --passes 200 --seed 1 --pose auto-up --rotations 2
 profiles: build
-	@echo "profile training arrives with the saliency engine"
+	@test -f data/grasp/rankings.jsonl || { echo "no data/: run make data first"; exit 2; }
+	$(TACTILE) train data/grasp/rankings.jsonl -o profiles/grasp.model.json $(PROFILE_FLAGS)
+	$(TACTILE) train data/press/rankings.jsonl -o profiles/press.model.json $(PROFILE_FLAGS)
+	$(TACTILE) train data/touch/rankings.jsonl -o profiles/touch.model.json $(PROFILE_FLAGS)
+
+# The README's saliency maps of real meshes (paper figure 1 style: jet colours, two views), from
+# the shared research meshes when present; the meshes themselves are never copied.
+FIGURE_FLAGS := --style heat --colormap jet --view front,three-quarter --size 360 --quiet
+figures: build
+	@test -d $(SHARED_MESHES) || { echo "$(SHARED_MESHES) not found: the figures need the shared meshes"; exit 2; }
+	@mkdir -p docs/figures
+	$(TACTILE) render $(SHARED_MESHES)/cdb_mug.stl --model grasp $(FIGURE_FLAGS) -o docs/figures/grasp-cdb_mug.png
+	$(TACTILE) render $(SHARED_MESHES)/ycb_phillips_screwdriver.obj --model grasp $(FIGURE_FLAGS) -o docs/figures/grasp-ycb_phillips_screwdriver.png
+	$(TACTILE) render $(SHARED_MESHES)/cdb_alarm_clock.stl --model press $(FIGURE_FLAGS) -o docs/figures/press-cdb_alarm_clock.png
+	$(TACTILE) render $(SHARED_MESHES)/spot_cow.obj --model touch $(FIGURE_FLAGS) -o docs/figures/touch-spot_cow.png
+	$(TACTILE) render $(SHARED_MESHES)/homer.obj --model touch $(FIGURE_FLAGS) -o docs/figures/touch-homer.png
 
 clean:
 	$(CARGO) clean

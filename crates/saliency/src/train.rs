@@ -98,6 +98,9 @@ pub struct TrainOptions {
     /// The learning rate falls along a half cosine from `learning_rate` on the first pass to
     /// this fraction of it on the last (default 1: constant, as the paper; not in the paper).
     pub final_lr_fraction: f32,
+    /// Keep a copy of the network every this many passes (0, the default: none), for showing
+    /// how the saliency map develops over training (paper figure 9).
+    pub snapshot_every: u32,
     /// Passes over all comparisons (default 100: "at least 100 times", section 5).
     pub passes: u32,
     /// Patch pairs per batch (default 150; the paper uses 100 to 200).
@@ -128,6 +131,7 @@ impl Default for TrainOptions {
             optimizer: Optimizer::Paper,
             learning_rate: Optimizer::Paper.default_learning_rate(),
             final_lr_fraction: 1.0,
+            snapshot_every: 0,
             passes: 100,
             batch: 150,
             view_pairs: 8,
@@ -431,6 +435,8 @@ pub struct Trained {
     pub patch_pairs_per_pass: usize,
     /// Comparisons used (those whose vertices have patches).
     pub comparisons_used: usize,
+    /// The network after every `snapshot_every` passes, with the pass number (1-based).
+    pub snapshots: Vec<(u32, Network<f32>)>,
     pub inequalities: usize,
     pub equalities: usize,
 }
@@ -487,6 +493,7 @@ pub fn train(
     let mut error_per_pass = Vec::with_capacity(options.passes as usize);
     let mut per_pass = 0;
     let mut grad = net.zeros_like();
+    let mut snapshots = Vec::new();
     progress.start("train", options.passes as u64);
     for pass in 0..options.passes {
         let t = if options.passes > 1 {
@@ -582,6 +589,9 @@ pub fn train(
         };
         loss_per_pass.push(loss);
         error_per_pass.push(err);
+        if options.snapshot_every > 0 && (pass + 1) % options.snapshot_every == 0 {
+            snapshots.push((pass + 1, net.clone()));
+        }
         progress.message(&format!("loss {loss:.4} error {:.1}%", 100.0 * err));
         progress.advance(1);
     }
@@ -594,6 +604,7 @@ pub fn train(
         error_per_pass,
         patch_pairs_per_pass: per_pass,
         comparisons_used: used.len(),
+        snapshots,
         inequalities,
         equalities,
     })

@@ -132,6 +132,13 @@ pub struct Args {
     /// Write timings and counts of the run as JSON.
     #[arg(long, value_name = "FILE")]
     pub summary: Option<PathBuf>,
+    /// Also render the saliency map N times over training, evenly spaced (paper figure 9), as
+    /// MODEL minus .model.json plus .pass-NNN.png.
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub snapshots: u32,
+    /// The mesh the snapshots show [default: the rankings' first mesh].
+    #[arg(long, value_name = "MESH")]
+    pub snapshot_mesh: Option<PathBuf>,
     #[command(flatten)]
     pub units: UnitsArg,
 }
@@ -226,7 +233,10 @@ impl TrainSettings {
 }
 
 pub fn run(args: Args, ui: &Ui) -> Result<()> {
-    let options = args.settings.options()?;
+    let mut options = args.settings.options()?;
+    if args.snapshots > 0 {
+        options.snapshot_every = (options.passes / args.snapshots).max(1);
+    }
     let loss_csv = args
         .loss_csv
         .clone()
@@ -279,6 +289,23 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
     let trained = train(&pool, &comparisons, &options, &bar)
         .map_err(|e| anyhow::Error::new(e).context(name.clone()))?;
     let train_s = t2.elapsed().as_secs_f64();
+    if !trained.snapshots.is_empty() {
+        let mesh_path = args
+            .snapshot_mesh
+            .clone()
+            .unwrap_or_else(|| base.join(&resolved.meshes[0]));
+        write_snapshots(
+            &args.output,
+            &mesh_path,
+            &meshes,
+            &resolved,
+            &base,
+            &options,
+            &trained,
+            args.units.units,
+            ui,
+        )?;
+    }
     let source = TrainingSource {
         modality: resolved.modality.clone(),
         rankings_sha256: Some(rankings_sha),
@@ -385,5 +412,81 @@ fn export_pool(
         w.write_all(b"\n")
     })?;
     out.commit().context("cannot write the training set")?;
+    Ok(())
+}
+
+/// Renders the saliency map of `mesh_path` with each snapshot network (paper figure 9).
+#[allow(clippy::too_many_arguments)]
+fn write_snapshots(
+    model_path: &Path,
+    mesh_path: &Path,
+    meshes: &[mesh::Mesh],
+    resolved: &rankings::Resolved,
+    base: &Path,
+    options: &TrainOptions,
+    trained: &saliency::Trained,
+    units: crate::input::UnitsChoice,
+    ui: &Ui,
+) -> Result<()> {
+    let quiet = Ui::new(true);
+    // A mesh of the rankings is already loaded; another one is loaded now.
+    let mesh = match resolved
+        .meshes
+        .iter()
+        .position(|m| base.join(m) == mesh_path)
+    {
+        Some(i) => meshes[i].clone(),
+        None => crate::input::load_mesh(mesh_path, units, &quiet)?.mesh,
+    };
+    let source = TrainingSource {
+        modality: resolved.modality.clone(),
+        rankings_sha256: None,
+    };
+    let mut written = Vec::new();
+    for (pass, net) in &trained.snapshots {
+        let snap = saliency::Trained {
+            network: net.clone(),
+            snapshots: Vec::new(),
+            ..trained.clone()
+        };
+        let model = pack_model(meshes.len(), options, &source, &snap);
+        let s = saliency::vertex_saliency(
+            &mesh,
+            &model,
+            &saliency::InferOptions::default(),
+            &progress::Silent,
+        )
+        .map_err(|e| anyhow::Error::new(e).context(mesh_path.display().to_string()))?;
+        let style = render::StyleOptions {
+            colormap: render::Colormap::Jet,
+            value_label: format!("{} saliency", resolved.modality),
+            ..render::StyleOptions::default()
+        };
+        let styled = render::style_surface(&mesh, &s.values, None, render::Style::Heat, &style)
+            .map_err(|e| bad_input(format!("{}: {e}", mesh_path.display())))?;
+        let figure = render::FigureOptions {
+            size: 320,
+            title: Some(format!("pass {pass} of {}", options.passes)),
+            ..render::FigureOptions::default()
+        };
+        let geometry = render::Geometry::new(&mesh, figure.crease_deg);
+        let img = render::render_figure(&geometry, &styled.surface, Some(&styled.legend), &figure);
+        let path = beside(model_path, &format!(".pass-{pass:03}.png"));
+        write_atomic(&path, |w| img.write_png(w))?;
+        written.push(path);
+    }
+    ui.note(format!(
+        "wrote {} snapshots of {} ({} ... {})",
+        written.len(),
+        mesh_path.display(),
+        written
+            .first()
+            .map(|p| p.display().to_string())
+            .unwrap_or_default(),
+        written
+            .last()
+            .map(|p| p.display().to_string())
+            .unwrap_or_default()
+    ));
     Ok(())
 }
