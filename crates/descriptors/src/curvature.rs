@@ -155,65 +155,7 @@ pub(crate) mod tests {
 
     /// An icosphere of radius `r` after `level` subdivisions.
     pub fn sphere(r: f32, level: usize) -> Mesh {
-        let t = (1.0 + 5f32.sqrt()) / 2.0;
-        let mut p: Vec<Vec3> = [
-            [-1., t, 0.],
-            [1., t, 0.],
-            [-1., -t, 0.],
-            [1., -t, 0.],
-            [0., -1., t],
-            [0., 1., t],
-            [0., -1., -t],
-            [0., 1., -t],
-            [t, 0., -1.],
-            [t, 0., 1.],
-            [-t, 0., -1.],
-            [-t, 0., 1.],
-        ]
-        .iter()
-        .map(|a| Vec3::from_array(*a).normalize())
-        .collect();
-        let mut f: Vec<[u32; 3]> = vec![
-            [0, 11, 5],
-            [0, 5, 1],
-            [0, 1, 7],
-            [0, 7, 10],
-            [0, 10, 11],
-            [1, 5, 9],
-            [5, 11, 4],
-            [11, 10, 2],
-            [10, 7, 6],
-            [7, 1, 8],
-            [3, 9, 4],
-            [3, 4, 2],
-            [3, 2, 6],
-            [3, 6, 8],
-            [3, 8, 9],
-            [4, 9, 5],
-            [2, 4, 11],
-            [6, 2, 10],
-            [8, 6, 7],
-            [9, 8, 1],
-        ];
-        for _ in 0..level {
-            let mut mid = std::collections::HashMap::new();
-            let mut next = Vec::new();
-            let mut m = |a: u32, b: u32, p: &mut Vec<Vec3>| -> u32 {
-                *mid.entry((a.min(b), a.max(b))).or_insert_with(|| {
-                    p.push(((p[a as usize] + p[b as usize]) * 0.5).normalize());
-                    (p.len() - 1) as u32
-                })
-            };
-            for [a, b, c] in f {
-                let (ab, bc, ca) = (m(a, b, &mut p), m(b, c, &mut p), m(c, a, &mut p));
-                next.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
-            }
-            f = next;
-        }
-        for q in &mut p {
-            *q *= r;
-        }
-        Mesh::new(p, f, None).unwrap()
+        testmeshes::icosphere(Vec3::ZERO, r, level as u32)
     }
 
     /// A closed cube [0, s]³ with each face split into an n x n grid, outward.
