@@ -296,6 +296,29 @@ fn run_cv(rankings: &PathBuf, folds: usize, args: &Args, ui: &Ui) -> Result<()> 
     markdown.push_str(&format!(
         "({seconds:.0} s of cross-validation after loading)\n"
     ));
+    // The RankSVM model on all the comparisons, with the C the folds chose most often: a model
+    // file `tactile saliency --model` takes, and the Newton steps it needed.
+    let mut linear_model = None;
+    if let Some(l) = &linear {
+        let chosen: Vec<f64> = all
+            .iter()
+            .flat_map(|s| s["results"].as_array().cloned().unwrap_or_default())
+            .filter(|r| r["method"] == "ranksvm")
+            .flat_map(|r| r["folds"].as_array().cloned().unwrap_or_default())
+            .filter_map(|f| f["chosen_c"].as_f64())
+            .collect();
+        let c = most_common(&chosen).unwrap_or(1000.0);
+        let all_pairs: Vec<&rankings::Pair> = pairs.iter().collect();
+        let (model, report) = l.train_model(&all_pairs, c, &loaded.resolved.modality);
+        markdown.push_str(&format!(
+            "RankSVM on all {} comparisons (C {c}): primal Newton took {} steps ({}; final loss {:.4})\n",
+            pairs.len(),
+            report.steps,
+            if report.converged { "converged" } else { "NOT converged" },
+            report.loss
+        ));
+        linear_model = Some((model, report));
+    }
     print!("{markdown}");
     if let Some(dir) = &args.output {
         let doc = serde_json::json!({
@@ -309,10 +332,28 @@ fn run_cv(rankings: &PathBuf, folds: usize, args: &Args, ui: &Ui) -> Result<()> 
             "passes": train_options.passes,
             "seconds": seconds,
             "splits": all,
+            "ranksvm_newton": linear_model.as_ref().map(|(_, r)| r),
         });
         write_outputs(dir, &markdown, &doc, ui)?;
+        if let Some((model, _)) = &linear_model {
+            let path = dir.join("ranksvm.model.json");
+            crate::fsutil::write_atomic(&path, |w| w.write_all(model.to_json().as_bytes()))?;
+            ui.note(format!("wrote {} (usable with --model)", path.display()));
+        }
     }
     Ok(())
+}
+
+/// The most frequent value (the smallest among equally frequent ones).
+fn most_common(values: &[f64]) -> Option<f64> {
+    let mut best: Option<(usize, f64)> = None;
+    for &v in values {
+        let n = values.iter().filter(|&&x| x == v).count();
+        if best.is_none_or(|(bn, bv)| n > bn || (n == bn && v < bv)) {
+            best = Some((n, v));
+        }
+    }
+    best.map(|b| b.1)
 }
 
 fn write_outputs(

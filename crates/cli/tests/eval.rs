@@ -1,0 +1,290 @@
+//! `tactile eval`: model scoring, cross-validation of deep and RankSVM with C search, NDCG, and
+//! the RankSVM model file it writes being usable with --model. On a small generated data set.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::OnceLock;
+
+fn tactile(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_tactile"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn ok(out: &Output) -> String {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// A small simulated data set, made once per test run.
+fn data() -> &'static Path {
+    static DIR: OnceLock<PathBuf> = OnceLock::new();
+    DIR.get_or_init(|| {
+        let dir = std::env::temp_dir().join(format!("tactile-eval-test-{}", std::process::id()));
+        let d = dir.display().to_string();
+        ok(&tactile(&[
+            "crowd",
+            "--out",
+            &d,
+            "--grasp",
+            "200",
+            "--press",
+            "60",
+            "--touch",
+            "300",
+            "--grasp-meshes",
+            "1",
+            "--press-meshes",
+            "1",
+            "--touch-meshes",
+            "2",
+            "--force",
+            "-q",
+        ]));
+        dir
+    })
+}
+
+/// Fast deep-training settings for tests.
+const TRAIN_FAST: &[&str] = &[
+    "--optimizer",
+    "adam",
+    "--passes",
+    "3",
+    "--image-px",
+    "96",
+    "--views",
+    "6",
+    "--rotations",
+    "0",
+    "-q",
+];
+/// The same for eval, whose inner C search fits run one pass.
+const FAST: &[&str] = &[
+    "--optimizer",
+    "adam",
+    "--passes",
+    "3",
+    "--image-px",
+    "96",
+    "--views",
+    "6",
+    "--rotations",
+    "0",
+    "-q",
+    "--search-passes",
+    "1",
+];
+
+#[test]
+fn cross_validation_writes_both_tables_and_a_usable_ranksvm_model() {
+    let rankings = data().join("touch/rankings.jsonl");
+    let out_dir = data().join("cv");
+    let mut args = vec![
+        "eval",
+        rankings.to_str().unwrap(),
+        "--folds",
+        "2",
+        "--methods",
+        "deep,ranksvm",
+        "--split",
+        "both",
+        "--c-grid",
+        "1,1000",
+        "--inner-folds",
+        "2",
+        "-o",
+        out_dir.to_str().unwrap(),
+    ];
+    args.extend_from_slice(FAST);
+    let md = ok(&tactile(&args));
+    assert!(
+        md.contains("Split by comparison") && md.contains("Split by mesh"),
+        "{md}"
+    );
+    assert!(
+        md.contains("RankSVM (% error)") && md.contains("deep ranking (% error)"),
+        "{md}"
+    );
+    for f in ["dog", "human", "rabbit"] {
+        assert!(md.contains(&format!("| {f} |")), "{md}");
+    }
+    let results: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out_dir.join("results.json")).unwrap()).unwrap();
+    // Every fold chose its C from the grid, by an inner search that tried both values.
+    for split in results["splits"].as_array().unwrap() {
+        for r in split["results"].as_array().unwrap() {
+            for f in r["folds"].as_array().unwrap() {
+                let c = f["chosen_c"].as_f64().unwrap();
+                assert!(c == 1.0 || c == 1000.0, "{c}");
+                assert_eq!(f["inner_error"].as_array().unwrap().len(), 2);
+                let e = &f["test"];
+                assert!(
+                    e["total"].as_u64().unwrap() > 0
+                        && e["wrong"].as_f64().unwrap() <= e["total"].as_f64().unwrap()
+                );
+            }
+        }
+    }
+    let newton = &results["ranksvm_newton"];
+    assert_eq!(newton["converged"], true);
+    assert!(newton["steps"].as_u64().unwrap() < 20, "{newton}");
+    // The RankSVM model scores a mesh through --model like a deep model.
+    let model = out_dir.join("ranksvm.model.json");
+    let mesh = std::fs::read_dir(data().join("touch/meshes"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.extension().is_some_and(|e| e == "obj"))
+        .unwrap();
+    let csv = data().join("ranksvm.csv");
+    ok(&tactile(&[
+        "saliency",
+        mesh.to_str().unwrap(),
+        "--model",
+        model.to_str().unwrap(),
+        "-o",
+        csv.to_str().unwrap(),
+        "-q",
+    ]));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.lines().count() > 100);
+    // ...and so does `eval --model`.
+    let md = ok(&tactile(&[
+        "eval",
+        rankings.to_str().unwrap(),
+        "--model",
+        model.to_str().unwrap(),
+        "-q",
+    ]));
+    assert!(
+        md.contains("ranksvm (% error)") || md.contains("RankSVM (% error)"),
+        "{md}"
+    );
+}
+
+#[test]
+fn ndcg_scores_a_model_against_ranked_points_and_checks_the_file() {
+    // Train a tiny deep model on the touch data, then rank 6 points of one mesh by its latent
+    // saliency (the ground truth the crowd answered from).
+    let rankings = data().join("touch/rankings.jsonl");
+    let model = data().join("touch-tiny.model.json");
+    let mut args = vec![
+        "train",
+        rankings.to_str().unwrap(),
+        "-o",
+        model.to_str().unwrap(),
+    ];
+    args.extend_from_slice(TRAIN_FAST);
+    ok(&tactile(&args));
+    let meshes = data().join("touch/meshes");
+    let mesh = std::fs::read_dir(&meshes)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.extension().is_some_and(|e| e == "obj"))
+        .unwrap();
+    let latent_path = mesh.with_extension("latent.csv");
+    let latent: Vec<f32> = std::fs::read_to_string(&latent_path)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    let n = latent.len() as u32;
+    let picks: Vec<u32> = (0..6).map(|k| k * (n / 6)).collect();
+    let mut order = picks.clone();
+    order.sort_by(|a, b| latent[*b as usize].total_cmp(&latent[*a as usize]));
+    let points: Vec<serde_json::Value> = order
+        .iter()
+        .enumerate()
+        .map(|(i, &v)| serde_json::json!({"vertex": v, "rank": i + 1}))
+        .collect();
+    let sha = rankings::sha256_hex(&std::fs::read(&mesh).unwrap());
+    let rel = format!("meshes/{}", mesh.file_name().unwrap().to_string_lossy());
+    let file = serde_json::json!({"format": "tactile-ndcg", "version": 1, "modality": "touch",
+        "rankings": [{"mesh": rel, "sha256": sha, "user": "u1", "points": points}]});
+    let ranks = data().join("touch/ranks.json");
+    std::fs::write(&ranks, file.to_string()).unwrap();
+    let md = ok(&tactile(&[
+        "eval",
+        "--ndcg",
+        ranks.to_str().unwrap(),
+        "--model",
+        model.to_str().unwrap(),
+        "-q",
+    ]));
+    let mean: f64 = md
+        .lines()
+        .find(|l| l.contains("**mean**"))
+        .unwrap()
+        .rsplit('|')
+        .nth(1)
+        .unwrap()
+        .trim()
+        .parse()
+        .unwrap();
+    assert!((0.0..=1.0).contains(&mean), "{md}");
+    // A wrong version, a vertex that does not exist, a changed mesh: clear errors, exit 2.
+    for (bad, needle) in [
+        (
+            file.to_string().replace("\"version\":1", "\"version\":7"),
+            "version 7",
+        ),
+        (
+            file.to_string().replacen(
+                &format!("\"vertex\":{}", order[0]),
+                "\"vertex\":99999999",
+                1,
+            ),
+            "does not exist",
+        ),
+        (file.to_string().replace(&sha, &"0".repeat(64)), "changed"),
+    ] {
+        let p = data().join("touch/bad-ranks.json");
+        std::fs::write(&p, bad).unwrap();
+        let out = tactile(&[
+            "eval",
+            "--ndcg",
+            p.to_str().unwrap(),
+            "--model",
+            model.to_str().unwrap(),
+            "-q",
+        ]);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains(needle),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+}
+
+#[test]
+fn bad_eval_arguments_exit_2() {
+    let rankings = data().join("touch/rankings.jsonl");
+    let r = rankings.to_str().unwrap();
+    for args in [
+        vec!["eval", r, "--folds", "1"],
+        vec!["eval", r],
+        vec!["eval", r, "--folds", "2", "--model", "grasp"],
+        vec!["eval", r, "--folds", "2", "--c-grid", "0,1"],
+        vec!["eval", "--ndcg", r],
+    ] {
+        let out = tactile(&args);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+}
