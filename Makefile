@@ -82,11 +82,18 @@ data: build
 # Trains the default grasp, press and touch profiles from data/ (bit-for-bit reproducible: the
 # data and the training are deterministic for their seeds). Settings beyond the paper's: Adam
 # at 3e-4 for 200 passes (the paper's descent at 1e-4 learns far slower on this data), meshes
-# put with their up on screen up (auto-up), and two random turns about up per mesh.
+# put with their up on screen up (auto-up), and two random turns about up per mesh. Grasp also
+# gets a coarse 15 x 15 context patch over the whole 300-pixel view beside the paper's 75-pixel
+# patch (where on the object a point is): its 5-fold error by comparison falls from 15.4% to
+# 11.8% at 100 passes, and on the shared real meshes the handles of the hammer, knife, drill and
+# teapot come out clearer. Press and touch do not: the context lowers their error on the
+# generated data too (18.7% -> 15.1%, 11.7% -> 9.1%) but on real meshes it flattens Homer, James
+# and the cell phone into one colour (their silhouettes are unlike the generated ones).
 PROFILE_FLAGS := --optimizer adam --lr 3e-4 --passes 200 --seed 1 --pose auto-up --rotations 2
+GRASP_FLAGS := $(PROFILE_FLAGS) --context-window-px 300 --context-stride-px 20
 profiles: build
 	@test -f data/grasp/rankings.jsonl || { echo "no data/: run make data first"; exit 2; }
-	$(TACTILE) train data/grasp/rankings.jsonl -o profiles/grasp.model.json $(PROFILE_FLAGS)
+	$(TACTILE) train data/grasp/rankings.jsonl -o profiles/grasp.model.json $(GRASP_FLAGS)
 	$(TACTILE) train data/press/rankings.jsonl -o profiles/press.model.json $(PROFILE_FLAGS)
 	$(TACTILE) train data/touch/rankings.jsonl -o profiles/touch.model.json $(PROFILE_FLAGS)
 

@@ -83,6 +83,27 @@ fn infer_100k_vertices_14_views_end_to_end(b: divan::Bencher) {
         .bench(|| vertex_saliency(m, md, &InferOptions::default(), &Silent).unwrap());
 }
 
+/// The shipped grasp profile (its network and patch options, context patch included), read from
+/// `profiles/`: what `tactile saliency --model grasp` costs on the big mesh.
+fn grasp_profile() -> &'static Model {
+    static M: OnceLock<Model> = OnceLock::new();
+    M.get_or_init(|| {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../profiles/grasp.model.json"
+        );
+        let bytes = std::fs::read(path).expect("profiles/grasp.model.json");
+        Model::from_bytes(&bytes).expect("a valid grasp profile")
+    })
+}
+
+#[divan::bench(sample_count = 10)]
+fn infer_100k_vertices_with_the_shipped_grasp_profile(b: divan::Bencher) {
+    let (m, md) = (big_mesh(), grasp_profile());
+    b.counter(ItemsCount::new(m.positions.len()))
+        .bench(|| vertex_saliency(m, md, &InferOptions::default(), &Silent).unwrap());
+}
+
 #[divan::bench(sample_count = 10)]
 fn infer_100k_render_and_visibility(b: divan::Bencher) {
     let (m, md) = (big_mesh(), model());
@@ -233,6 +254,10 @@ fn summary() {
     let (end_to_end, end_to_end_cpu) = median_secs(5, || {
         vertex_saliency(m, md, &InferOptions::default(), &Silent).unwrap();
     });
+    let profile = grasp_profile();
+    let (shipped, shipped_cpu) = median_secs(5, || {
+        vertex_saliency(m, profile, &InferOptions::default(), &Silent).unwrap();
+    });
     let (network, network_cpu) = median_secs(5, || {
         evaluate(&net, &p.grids, &p.centres, &p.sampler, &Silent);
     });
@@ -275,6 +300,14 @@ fn summary() {
         end_to_end,
         end_to_end_cpu,
         end_to_end_cpu / cores
+    );
+    println!(
+        "  with the shipped grasp profile ({} inputs, {} FLOP per patch): {:.3} s wall, {:.3} s CPU (= {:.3} s on {cores} idle cores; goal < 1 s)",
+        profile.patch.inputs(),
+        profile.network().forward_flops(),
+        shipped,
+        shipped_cpu,
+        shipped_cpu / cores
     );
     println!(
         "  network (patch extraction + forward): {:.3} s wall ({:.0}% of end to end), {:.3} s CPU; {:.1} GFLOP/s wall, {:.1} GFLOP/s per CPU-second x {cores}",
