@@ -59,6 +59,19 @@ impl Rigid {
         }
     }
 
+    /// The motion that undoes `self`.
+    pub fn inverse(&self) -> Rigid {
+        let r = Rigid {
+            cos: self.cos,
+            sin: -self.sin,
+            t: DVec2::ZERO,
+        };
+        Rigid {
+            t: -r.rotate(self.t),
+            ..r
+        }
+    }
+
     pub fn angle(&self) -> f64 {
         self.sin.atan2(self.cos)
     }
@@ -195,6 +208,7 @@ mod tests {
         let q = Rigid::new(0.3, DVec2::new(1.0, -1.0));
         let p = DVec2::new(2.0, 7.0);
         assert!((q.after(&r).apply(p) - q.apply(r.apply(p))).length() < 1e-12);
+        assert!((q.inverse().apply(q.apply(p)) - p).length() < 1e-12);
     }
 
     #[test]

@@ -1,9 +1,8 @@
-//! Islands: a spanning forest over the dual graph, grown greedily (Kruskal's order) with every
-//! join checked.
+//! Islands: a spanning forest over the dual graph, grown greedily with every join checked.
 //!
 //! Every face starts as its own island, placed by [`crate::flatten::place_face`]. Glued edges are
-//! taken in increasing [`crate::weights::edge_weight`]; an edge joins the islands of its two faces
-//! (the edge becomes a fold) only when
+//! tried one at a time; an edge joins the islands of its two faces (the edge becomes a fold) only
+//! when
 //! - both faces belong to the same saliency cluster, so each island is cut from one paper stock;
 //! - the two islands are different (a second edge between the same island would close a cycle);
 //! - the joined island does not overlap itself ([`crate::overlap::convex_overlap`] between every
@@ -12,15 +11,24 @@
 //! - the join does not close the fan of faces around an interior vertex so nearly that the one
 //!   edge left cut there becomes a slit too narrow for a glue tab: the gap left is the vertex's
 //!   angle deficit `2 pi - sum of its face angles`, and it must be at least `min_slit_deg`
-//!   (default 25 degrees), or so small (under `close_mm` across the slit's far end, default 0.1
+//!   (default 20 degrees), or so small (under `close_mm` across the slit's far end, default 0.1
 //!   mm, about one sheet's thickness) that [`close_seams`] will join the paper across it; more
 //!   generally, no glued edge whose two faces the join brings into one island may end up with its
 //!   two copies closer than the room a tab needs (`tab_fraction` of `min(tab_mm, length / 2)`)
 //!   while meeting at less than `min_slit_deg`, unless they close.
 //!
-//! Such slits would need sliver tabs (Blender's add-on draws them, or lets tabs overlap faces);
-//! refusing them costs islands instead: about twice Blender's count on smooth meshes (see
-//! `bench/results/papercraft-peers.md`).
+//! Such slits would need sliver tabs (Blender's add-on draws them, or lets tabs overlap faces).
+//! Refusing them means a vertex with a small, nonzero angle deficit (most vertices of a smooth
+//! mesh) may take at most `faces - 2` folds: its fan is split into at least two wedges, so
+//! islands grow as branching strips. Such budgets run out in Kruskal's plain order (lowest
+//! [`crate::weights::edge_weight`] first, as Blender's add-on): faces whose every edge has a
+//! spent vertex are stranded as islands of one or two faces. So the order adapts (a "most
+//! constrained first" rule): an island left with at most `urgent_options` edges it could still
+//! join by (live edges: untried, to another island of its cluster, not blocked by a spent fan)
+//! has those edges tried next, fewest options first, then lowest weight; otherwise edges go in
+//! weight order. An island's options are counted as edges are tried and fans run out, and its
+//! edges are queued when the count drops to the limit. On the shared meshes this halves the
+//! islands of plain Kruskal before [`crate::merge`] joins more.
 //!
 //! Refused edges are cuts. The smaller island always moves into the larger one's frame, so each
 //! face moves O(log n) times and the whole forest costs O(n log n) motions plus the grid look-ups.
@@ -40,7 +48,7 @@ pub struct IslandOptions {
     pub eps_mm: f64,
     /// When set, no island grows beyond a hull that fits this (width, height) in mm.
     pub max_size_mm: Option<(f64, f64)>,
-    /// The narrowest slit a join may leave at a vertex, degrees. Default 25.
+    /// The narrowest slit a join may leave at a vertex, degrees. Default 20.
     pub min_slit_deg: f64,
     /// Room a tab needs: two copies of a cut edge in one island may not come closer than this
     /// fraction of `min(tab_mm, length / 2)` unless they meet at an angle of at least
@@ -50,6 +58,13 @@ pub struct IslandOptions {
     /// Cut edges whose two copies in one island lie within this distance are closed, mm.
     /// Default 0.1.
     pub close_mm: f64,
+    /// Islands left with at most this many edges they could still join by are joined first,
+    /// fewest first (0: plain Kruskal order). Default 4.
+    pub urgent_options: usize,
+    /// Restarts: a deterministic noise in `[0, jitter)` added to every edge weight, from
+    /// `seed`. Default 0.
+    pub jitter: f64,
+    pub seed: u64,
 }
 
 impl Default for IslandOptions {
@@ -62,6 +77,9 @@ impl Default for IslandOptions {
             close_mm: 0.1,
             tab_mm: 5.0,
             tab_fraction: 0.4,
+            urgent_options: 4,
+            jitter: 0.0,
+            seed: 0,
         }
     }
 }
@@ -152,11 +170,63 @@ struct Work {
     corners: Vec<[DVec2; 3]>,
     boxes: Vec<(DVec2, DVec2)>,
     grid: Grid,
-    hull: Vec<DVec2>,
+    /// Bounding box, and the convex hull when known (it is only needed once the box is larger
+    /// than the page).
+    lo: DVec2,
+    hi: DVec2,
+    hull: Option<Vec<DVec2>>,
+}
+
+impl Work {
+    fn hull(&mut self) -> &[DVec2] {
+        if self.hull.is_none() {
+            let pts: Vec<DVec2> = self.corners.iter().flatten().copied().collect();
+            self.hull = Some(convex_hull(&pts));
+        }
+        self.hull.as_deref().unwrap()
+    }
 }
 
 fn moved(r: &Rigid, t: &[DVec2; 3]) -> [DVec2; 3] {
     t.map(|p| r.apply(p))
+}
+
+/// A heap entry: fewest options first, then lowest weight, then lowest half-edge.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Urgent {
+    options: u32,
+    weight: f64,
+    h: u32,
+}
+
+impl Eq for Urgent {}
+
+impl Ord for Urgent {
+    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
+        // Reversed: BinaryHeap pops the greatest.
+        o.options
+            .cmp(&self.options)
+            .then(o.weight.total_cmp(&self.weight))
+            .then(o.h.cmp(&self.h))
+    }
+}
+
+impl PartialOrd for Urgent {
+    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(o))
+    }
+}
+
+/// A deterministic number in [0, 1) from a seed and a half-edge (SplitMix64).
+fn noise(seed: u64, h: u32) -> f64 {
+    let mut z = seed
+        .wrapping_mul(0x9E37_79B9_7F4A_7C15)
+        .wrapping_add(h as u64)
+        .wrapping_add(0x632B_E59B_D9B4_E019);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^= z >> 31;
+    (z >> 11) as f64 / (1u64 << 53) as f64
 }
 
 /// Grows the islands; see the module docs. `pos` are the (scaled) vertex positions in mm and
@@ -181,21 +251,21 @@ pub fn grow_islands(
             .sum::<f64>()
             / glued.len() as f64
     };
-    let mut order: Vec<(f64, u32)> = glued
-        .iter()
-        .map(|&h| {
-            (
-                edge_weight(
-                    gluing.fold_angle[h as usize],
-                    gluing.length[h as usize],
-                    mean,
-                    &options.weights,
-                ),
-                h,
-            )
-        })
-        .collect();
-    order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let mut weight = vec![0.0f64; 3 * n];
+    for &h in &glued {
+        weight[h as usize] = edge_weight(
+            gluing.fold_angle[h as usize],
+            gluing.length[h as usize],
+            mean,
+            &options.weights,
+        ) + options.jitter * noise(options.seed, h);
+    }
+    let mut order: Vec<u32> = glued.clone();
+    order.sort_by(|&a, &b| {
+        weight[a as usize]
+            .total_cmp(&weight[b as usize])
+            .then(a.cmp(&b))
+    });
 
     // Vertex fans: face count, glued edges around, angle sum, longest edge, folds so far.
     let nv = pos.len();
@@ -214,20 +284,27 @@ pub fn grow_islands(
             angle_sum[v] += (pos[a] - pos[v]).angle_between(pos[b] - pos[v]);
         }
     }
-    for &h in &glued {
+    let ends = |h: u32| {
         let f = faces[(h / 3) as usize];
-        let (a, b) = (
+        (
             f[(h % 3) as usize] as usize,
             f[((h % 3 + 1) % 3) as usize] as usize,
-        );
+        )
+    };
+    let mut vertex_edges: Vec<Vec<u32>> = vec![Vec::new(); nv];
+    for &h in &glued {
+        let (a, b) = ends(h);
         fan_glued[a] += 1;
         fan_glued[b] += 1;
         let l = gluing.length[h as usize];
         longest[a] = longest[a].max(l);
         longest[b] = longest[b].max(l);
+        vertex_edges[a].push(h);
+        vertex_edges[b].push(h);
     }
     let mut fan_folds = vec![0u32; nv];
     let min_slit = options.min_slit_deg.to_radians();
+    // Whether one more fold at v keeps an open slit wide enough (or closable).
     let slit_ok = |v: usize, folds: u32| -> bool {
         if fan_glued[v] != fan_faces[v] || folds + 1 != fan_faces[v] - 1 {
             return true;
@@ -250,7 +327,9 @@ pub fn grow_islands(
                 corners: vec![t],
                 boxes: vec![(lo, hi)],
                 grid,
-                hull: convex_hull(&t),
+                lo,
+                hi,
+                hull: None,
             })
         })
         .collect();
@@ -260,26 +339,72 @@ pub fn grow_islands(
     let mut candidates = Vec::new();
     let mut stats = JoinStats::default();
 
-    for &(_, h) in &order {
-        let p = gluing.partner[h as usize];
-        let (f, g) = ((h / 3) as usize, (p / 3) as usize);
+    // Live edges: glued, not yet tried, between two islands of one cluster, not blocked by a
+    // slit; `options_of[i]` counts island i's live edges.
+    let mut live = vec![false; 3 * n];
+    let mut options_of = vec![0u32; n];
+    for &h in &glued {
+        let g = (gluing.partner[h as usize] / 3) as usize;
+        let f = (h / 3) as usize;
         if face_cluster[f] != face_cluster[g] {
             stats.cluster += 1;
             continue;
         }
+        live[h as usize] = true;
+        options_of[f] += 1;
+        options_of[g] += 1;
+    }
+    let urgent_limit = options.urgent_options as u32;
+    let mut heap: std::collections::BinaryHeap<Urgent> = Default::default();
+    let mut touched: Vec<usize> = Vec::new();
+    let mut next = 0usize;
+
+    loop {
+        // Islands left with few options have their edges tried first.
+        for isl in touched.drain(..) {
+            let c = options_of[isl];
+            if c == 0 || c > urgent_limit {
+                continue;
+            }
+            let Some(w) = work[isl].as_ref() else {
+                continue;
+            };
+            for &face in &w.faces {
+                for i in 0..3u32 {
+                    let s = 3 * face + i;
+                    let q = gluing.partner[s as usize];
+                    if q == NONE {
+                        continue;
+                    }
+                    let e = s.min(q);
+                    if live[e as usize] {
+                        heap.push(Urgent {
+                            options: c,
+                            weight: weight[e as usize],
+                            h: e,
+                        });
+                    }
+                }
+            }
+        }
+        let h = if let Some(u) = heap.pop() {
+            u.h
+        } else if next < order.len() {
+            next += 1;
+            order[next - 1]
+        } else {
+            break;
+        };
+        if !live[h as usize] {
+            continue;
+        }
+        live[h as usize] = false;
+        let p = gluing.partner[h as usize];
+        let (f, g) = ((h / 3) as usize, (p / 3) as usize);
         let (ia, ib) = (island_of[f] as usize, island_of[g] as usize);
-        if ia == ib {
-            continue;
-        }
-        let fv = faces[f];
-        let (va, vb) = (
-            fv[(h % 3) as usize] as usize,
-            fv[((h % 3 + 1) % 3) as usize] as usize,
-        );
-        if !slit_ok(va, fan_folds[va]) || !slit_ok(vb, fan_folds[vb]) {
-            stats.slit += 1;
-            continue;
-        }
+        options_of[ia] -= 1;
+        options_of[ib] -= 1;
+        let (va, vb) = ends(h);
         // The larger island stays; the smaller one moves.
         let (big, small, hb, hs) =
             if work[ia].as_ref().unwrap().faces.len() >= work[ib].as_ref().unwrap().faces.len() {
@@ -296,16 +421,41 @@ pub fn grow_islands(
         let (p0, p1) = side(big, hb);
         let (q0, q1) = side(small, hs);
         let r = join_motion(p0, p1, q0, q1);
-        let (wb, ws) = (work[big].as_ref().unwrap(), work[small].as_ref().unwrap());
         let mut ok = true;
+        // The joined box (the moved box's corners), or the joined hull when the box is too big.
+        let (s_lo, s_hi) = {
+            let ws = work[small].as_ref().unwrap();
+            let (a, b) = (ws.lo, ws.hi);
+            bounds(&[a, DVec2::new(b.x, a.y), b, DVec2::new(a.x, b.y)].map(|q| r.apply(q)))
+        };
+        let (j_lo, j_hi) = {
+            let wb = work[big].as_ref().unwrap();
+            (wb.lo.min(s_lo), wb.hi.max(s_hi))
+        };
+        let mut j_hull = None;
         if let Some((w, hgt)) = options.max_size_mm {
-            let mut pts = wb.hull.clone();
-            pts.extend(ws.hull.iter().map(|&q| r.apply(q)));
-            if !hull_fits(&convex_hull(&pts), w, hgt) {
-                ok = false;
-                stats.size += 1;
+            let d = j_hi - j_lo;
+            // Once a box is larger than the page it stays so: such islands keep their hull.
+            if !((d.x <= w && d.y <= hgt) || (d.x <= hgt && d.y <= w)) {
+                let mut pts = work[big].as_mut().unwrap().hull().to_vec();
+                pts.extend(
+                    work[small]
+                        .as_mut()
+                        .unwrap()
+                        .hull()
+                        .iter()
+                        .map(|&q| r.apply(q)),
+                );
+                let h = convex_hull(&pts);
+                if hull_fits(&h, w, hgt) {
+                    j_hull = Some(h);
+                } else {
+                    ok = false;
+                    stats.size += 1;
+                }
             }
         }
+        let (wb, ws) = (work[big].as_ref().unwrap(), work[small].as_ref().unwrap());
         if ok {
             'outer: for t in &ws.corners {
                 let t = moved(&r, t);
@@ -353,15 +503,32 @@ pub fn grow_islands(
             }
         }
         if !ok {
+            touched.extend([ia, ib]);
             continue;
         }
+        // Join: the live edges between the two islands become inner edges.
         let ws = work[small].take().unwrap();
+        let mut inner = 0;
+        for &face in &ws.faces {
+            for i in 0..3u32 {
+                let s = 3 * face + i;
+                let q = gluing.partner[s as usize];
+                if q != NONE && island_of[(q / 3) as usize] as usize == big {
+                    let e = s.min(q);
+                    if live[e as usize] {
+                        live[e as usize] = false;
+                        inner += 1;
+                    }
+                }
+            }
+        }
+        options_of[big] = options_of[big] + options_of[small] - 2 * inner;
+        options_of[small] = 0;
         let wb = work[big].as_mut().unwrap();
-        let mut pts = std::mem::take(&mut wb.hull);
-        pts.extend(ws.hull.iter().map(|&q| r.apply(q)));
-        wb.hull = convex_hull(&pts);
-        for (k, (&face, t)) in ws.faces.iter().zip(&ws.corners).enumerate() {
-            let _ = k;
+        wb.lo = j_lo;
+        wb.hi = j_hi;
+        wb.hull = j_hull;
+        for (&face, t) in ws.faces.iter().zip(&ws.corners) {
             let t = moved(&r, t);
             let id = wb.faces.len() as u32;
             let (lo, hi) = bounds(&t);
@@ -375,8 +542,27 @@ pub fn grow_islands(
         fold[h as usize] = true;
         fold[p as usize] = true;
         stats.joined += 1;
-        fan_folds[va] += 1;
-        fan_folds[vb] += 1;
+        touched.push(big);
+        // A fan that may take no more folds blocks its other edges.
+        for v in [va, vb] {
+            fan_folds[v] += 1;
+            if slit_ok(v, fan_folds[v]) {
+                continue;
+            }
+            for &e in &vertex_edges[v] {
+                if live[e as usize] {
+                    live[e as usize] = false;
+                    stats.slit += 1;
+                    let (x, y) = (
+                        island_of[(e / 3) as usize] as usize,
+                        island_of[(gluing.partner[e as usize] / 3) as usize] as usize,
+                    );
+                    options_of[x] -= 1;
+                    options_of[y] -= 1;
+                    touched.extend([x, y]);
+                }
+            }
+        }
     }
 
     let islands: Vec<Island> = work

@@ -9,6 +9,8 @@
 //! - [`overlap`]: the exact separating-axis overlap test between faces and tabs;
 //! - [`tabs`]: one trapezoid glue tab per cut edge (or both, or none), shrunk to avoid
 //!   overlaps; [`split`] cuts islands whose tabs cannot fit, or that are larger than a page;
+//! - [`merge`]: islands and branches glued back onto neighbours wherever the exact checks of
+//!   faces, tabs and page still pass;
 //! - [`layout`]: islands rotated and packed onto pages per stock;
 //! - [`labels`] and [`outline`]: edge numbers, island ids and cut loops;
 //! - [`drawing`]: the neutral result (polylines and texts with roles) that writers serialize.
@@ -21,6 +23,7 @@ pub mod gluing;
 pub mod islands;
 pub mod labels;
 pub mod layout;
+pub mod merge;
 pub mod outline;
 pub mod overlap;
 pub mod pipeline;
@@ -33,7 +36,7 @@ pub use drawing::{Drawing, Page, Polyline, Role, Text};
 pub use layout::PageSpec;
 pub use pipeline::{
     Papercraft, PapercraftError, PapercraftOptions, PapercraftReport, Piece, PieceKind, Scale,
-    papercraft,
+    SearchOptions, papercraft,
 };
 pub use stocks::{Stock, StockError, StockSet, default_stocks, parse_stocks, read_stocks};
 pub use tabs::{TabMode, TabOptions};

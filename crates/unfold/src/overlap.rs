@@ -15,7 +15,7 @@ use glam::DVec2;
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
 
-/// A multiply-rotate hasher for the grid's small integer keys (the std SipHash is a tenth of
+/// A multiply-rotate hasher for small integer keys (grid cells, sides) (the std SipHash is a tenth of
 /// the unfolder's time otherwise). Deterministic: no random seed.
 #[derive(Default, Clone, Copy)]
 pub struct CellHasher(u64);
@@ -32,12 +32,23 @@ impl Hasher for CellHasher {
     fn write_i32(&mut self, i: i32) {
         self.write_u64(i as u32 as u64);
     }
+    fn write_u32(&mut self, i: u32) {
+        self.write_u64(i as u64);
+    }
+    fn write_usize(&mut self, i: usize) {
+        self.write_u64(i as u64);
+    }
     fn write_u64(&mut self, i: u64) {
         self.0 = (self.0.rotate_left(5) ^ i).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
     }
 }
 
 type CellMap = HashMap<(i32, i32), Vec<u32>, BuildHasherDefault<CellHasher>>;
+
+/// A map with [`CellHasher`] (small integer keys, deterministic).
+pub type FastMap<K, V> = HashMap<K, V, BuildHasherDefault<CellHasher>>;
+/// A set with [`CellHasher`].
+pub type FastSet<K> = std::collections::HashSet<K, BuildHasherDefault<CellHasher>>;
 
 /// Whether the interiors of convex polygons `a` and `b` overlap by more than `eps` (see the module
 /// docs). Either winding; degenerate edges are skipped.
@@ -93,20 +104,37 @@ pub fn bounds(p: &[DVec2]) -> (DVec2, DVec2) {
 #[derive(Clone, Debug)]
 pub struct Grid {
     cell: f64,
+    inv: f64,
     cells: CellMap,
+}
+
+/// `floor(x)` as an i32, clamped (the libm call is a tenth of the unfolder's time otherwise).
+#[inline]
+fn floor_i32(x: f64) -> i32 {
+    let x = x.clamp(-1e9, 1e9);
+    let i = x as i32;
+    if (i as f64) > x { i - 1 } else { i }
 }
 
 impl Grid {
     pub fn new(cell: f64) -> Grid {
+        let cell = cell.max(1e-9);
         Grid {
-            cell: cell.max(1e-9),
+            cell,
+            inv: 1.0 / cell,
             cells: CellMap::default(),
         }
     }
 
+    #[inline]
     fn range(&self, lo: DVec2, hi: DVec2) -> (i32, i32, i32, i32) {
-        let c = |v: f64| (v / self.cell).floor().clamp(-1e9, 1e9) as i32;
+        let c = |v: f64| floor_i32(v * self.inv);
         (c(lo.x), c(hi.x), c(lo.y), c(hi.y))
+    }
+
+    /// The cell size, mm.
+    pub fn cell(&self) -> f64 {
+        self.cell
     }
 
     pub fn insert(&mut self, lo: DVec2, hi: DVec2, id: u32) {
@@ -118,7 +146,22 @@ impl Grid {
         }
     }
 
-    /// Ids whose boxes may meet the box `lo..hi`, each once, in increasing order.
+    /// Removes `id`, inserted with the box `lo..hi`.
+    pub fn remove(&mut self, lo: DVec2, hi: DVec2, id: u32) {
+        let (x0, x1, y0, y1) = self.range(lo, hi);
+        for x in x0..=x1 {
+            for y in y0..=y1 {
+                if let Some(v) = self.cells.get_mut(&(x, y))
+                    && let Some(k) = v.iter().position(|&i| i == id)
+                {
+                    v.swap_remove(k);
+                }
+            }
+        }
+    }
+
+    /// Ids whose boxes may meet the box `lo..hi`, each once (in increasing order when the box
+    /// spans several cells, in insertion order when one).
     pub fn query(&self, lo: DVec2, hi: DVec2, out: &mut Vec<u32>) {
         out.clear();
         let (x0, x1, y0, y1) = self.range(lo, hi);
@@ -129,8 +172,10 @@ impl Grid {
                 }
             }
         }
-        out.sort_unstable();
-        out.dedup();
+        if x0 != x1 || y0 != y1 {
+            out.sort_unstable();
+            out.dedup();
+        }
     }
 }
 

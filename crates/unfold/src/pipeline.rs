@@ -53,6 +53,47 @@ pub struct PapercraftOptions {
     pub island_id_mm: f64,
     /// Shown in every legend (for example the model's file name).
     pub title: String,
+    /// How the islands are found (see [`SearchOptions`]).
+    pub search: SearchOptions,
+}
+
+/// How hard the unfolder works at few islands: the forest of [`crate::islands`], then the
+/// joins of [`crate::merge`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SearchOptions {
+    /// Islands with at most this many joinable edges left have them tried first. Default 4.
+    pub urgent_options: usize,
+    /// Edge weight noise and its seed (restarts with other forests). Defaults 0 and 0.
+    pub jitter: f64,
+    pub seed: u64,
+    /// The narrowest slit a join of the forest may leave at a vertex, degrees. Default 20.
+    pub min_slit_deg: f64,
+    /// Cut edges whose two copies meet within this distance are closed (paper continues across),
+    /// mm. Default 0.1 (about one sheet's thickness).
+    pub close_mm: f64,
+    /// Passes of whole-island joins. Default 4.
+    pub merge_passes: usize,
+    /// Islands of at most this many faces are dissolved onto their neighbours branch by branch,
+    /// in this many rounds, moving at most `branch_faces` faces at once. Defaults 100, 2 and 20.
+    pub dissolve_faces: usize,
+    pub dissolve_rounds: usize,
+    pub branch_faces: usize,
+}
+
+impl Default for SearchOptions {
+    fn default() -> Self {
+        SearchOptions {
+            urgent_options: 4,
+            jitter: 0.0,
+            seed: 0,
+            min_slit_deg: 20.0,
+            close_mm: 0.1,
+            merge_passes: 4,
+            dissolve_faces: 100,
+            dissolve_rounds: 2,
+            branch_faces: 20,
+        }
+    }
 }
 
 impl Default for PapercraftOptions {
@@ -72,6 +113,7 @@ impl Default for PapercraftOptions {
             min_number_mm: 1.2,
             island_id_mm: 8.0,
             title: String::new(),
+            search: SearchOptions::default(),
         }
     }
 }
@@ -170,6 +212,8 @@ pub struct PapercraftReport {
     pub splits_for_pages: usize,
     /// Joins of the spanning forest: made, and refused by each rule; seams closed.
     pub joins: crate::islands::JoinStats,
+    /// Islands joined after the tabs were placed ([`crate::merge`]).
+    pub merges: crate::merge::MergeStats,
     /// Cut edges left without a tab because no island cut could make room (0 unless a face is
     /// degenerate).
     pub edges_without_tab: usize,
@@ -193,6 +237,10 @@ pub struct Papercraft {
     pub face_stock: Vec<usize>,
     /// For every cut edge (lower half-edge), its number.
     pub edge_numbers: Vec<(u32, usize)>,
+    /// Wall-clock milliseconds from the start to the end of each stage (clusters, islands, tabs,
+    /// merge, layout, drawing, legends, check), for benchmarks; not part of the report, which
+    /// stays the same from run to run.
+    pub stage_ms: Vec<(&'static str, f64)>,
 }
 
 /// Each face's cluster, the number of clusters, and each cluster's saliency range.
@@ -280,6 +328,9 @@ pub fn papercraft(
         return Err(PapercraftError::NoPrintableArea);
     }
     progress.start("papercraft", 6);
+    let clock = std::time::Instant::now();
+    // Milliseconds since the start at the end of each stage.
+    let mut stage_ms: Vec<(&'static str, f64)> = Vec::with_capacity(8);
     let pos: Vec<DVec3> = mesh
         .positions
         .iter()
@@ -295,6 +346,7 @@ pub fn papercraft(
         .map(|&c| cluster_stock[c as usize])
         .collect();
     progress.advance(1);
+    stage_ms.push(("clusters", clock.elapsed().as_secs_f64() * 1e3));
 
     // The page must hold every single face with its tabs.
     let tab_h = if options.tabs.mode == TabMode::None {
@@ -358,10 +410,15 @@ pub fn papercraft(
             max_size_mm: Some((avail_w, avail_h)),
             tab_mm: tab_h,
             tab_fraction: options.tabs.min_fraction,
-            ..IslandOptions::default()
+            min_slit_deg: options.search.min_slit_deg,
+            close_mm: options.search.close_mm,
+            urgent_options: options.search.urgent_options,
+            jitter: options.search.jitter,
+            seed: options.search.seed,
         },
     );
     progress.advance(1);
+    stage_ms.push(("islands", clock.elapsed().as_secs_f64() * 1e3));
 
     // Tabs, cutting islands until every tab fits and every island fits a page.
     let areas: Vec<f64> = (0..faces.len())
@@ -372,10 +429,10 @@ pub fn papercraft(
         })
         .collect();
     let (mut splits_for_tabs, mut splits_for_pages) = (0, 0);
-    let mut previous: Option<(Vec<Tab>, Vec<bool>)> = None;
+    let mut previous: Option<Vec<Tab>> = None;
     let mut untabbed = 0;
     let tabs: Vec<Tab> = loop {
-        let keep = previous.as_ref().map(|(t, c)| (t.as_slice(), c.as_slice()));
+        let keep = previous.as_deref();
         let (tabs, conflicts) = place_tabs(&net, &gluing, &options.tabs, options.eps_mm, keep);
         let mut changed = vec![false; net.islands.len()];
         if !conflicts.is_empty() {
@@ -398,7 +455,7 @@ pub fn papercraft(
                 }
             }
             if changed.iter().any(|&c| c) {
-                previous = Some((tabs, changed));
+                previous = Some(tabs);
                 continue;
             }
             // Nothing left to cut (a single face with no room): those edges go without a tab.
@@ -421,18 +478,32 @@ pub fn papercraft(
         if oversize.is_empty() {
             break tabs;
         }
-        let mut changed = vec![false; net.islands.len()];
         for i in oversize {
             if let Some(h) = balanced_fold(&net, &gluing, i, &areas) {
-                changed[i] = true;
-                changed.push(true);
                 cut_fold(&mut net, &gluing, h);
                 splits_for_pages += 1;
             }
         }
-        previous = Some((tabs, changed));
+        previous = Some(tabs);
     };
+    stage_ms.push(("tabs", clock.elapsed().as_secs_f64() * 1e3));
+    let (tabs, merge_stats) = crate::merge::merge_islands(
+        &mut net,
+        &gluing,
+        tabs,
+        &crate::merge::MergeOptions {
+            eps_mm: options.eps_mm,
+            close_mm: options.search.close_mm,
+            page_mm: (pw, ph),
+            tabs: options.tabs,
+            max_passes: options.search.merge_passes,
+            dissolve_faces: options.search.dissolve_faces,
+            branch_faces: options.search.branch_faces,
+            dissolve_rounds: options.search.dissolve_rounds,
+        },
+    );
     progress.advance(1);
+    stage_ms.push(("merge", clock.elapsed().as_secs_f64() * 1e3));
 
     // Layout.
     let island_stock: Vec<usize> = net
@@ -475,6 +546,7 @@ pub fn papercraft(
         })?;
     let _ = best_orientation;
     progress.advance(1);
+    stage_ms.push(("layout", clock.elapsed().as_secs_f64() * 1e3));
 
     // Ids in page order, then edge numbers in island order.
     let mut island_order: Vec<usize> = Vec::new();
@@ -669,6 +741,7 @@ pub fn papercraft(
         });
     }
     progress.advance(1);
+    stage_ms.push(("drawing", clock.elapsed().as_secs_f64() * 1e3));
 
     // Legends.
     let scale_text = if (scale - 1.0).abs() < 1e-9 {
@@ -720,6 +793,7 @@ pub fn papercraft(
         });
     }
     progress.advance(1);
+    stage_ms.push(("legends", clock.elapsed().as_secs_f64() * 1e3));
     progress.finish();
 
     // Report.
@@ -747,6 +821,7 @@ pub fn papercraft(
         stock_reports[face_stock[(t.side / 3) as usize]].tab_area_mm2 += polygon_area(&t.polygon);
     }
     let overlaps = count_overlaps(&pieces, options.eps_mm);
+    stage_ms.push(("check", clock.elapsed().as_secs_f64() * 1e3));
     let report = PapercraftReport {
         faces: faces.len(),
         vertices: mesh.positions.len(),
@@ -770,6 +845,7 @@ pub fn papercraft(
         splits_for_tabs,
         splits_for_pages,
         joins: net.stats,
+        merges: merge_stats,
         edges_without_tab: untabbed,
         smallest_tab_mm: tabs.iter().map(|t| t.height).reduce(f64::min),
         smallest_number_mm: smallest_number,
@@ -783,6 +859,7 @@ pub fn papercraft(
         face_cluster,
         face_stock,
         edge_numbers,
+        stage_ms,
     })
 }
 

@@ -19,10 +19,9 @@
 
 use crate::gluing::Gluing;
 use crate::islands::Net;
-use crate::outline::boundary;
 use crate::overlap::{Grid, bounds, boxes_overlap, convex_overlap};
 use glam::DVec2;
-use std::collections::HashMap;
+use rayon::prelude::*;
 
 /// Where tabs go.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -96,64 +95,229 @@ pub fn trapezoid(a: DVec2, b: DVec2, h: f64, alpha_deg: f64, beta_deg: f64) -> O
     Some([a, b, b + h * n - h * cb * u, a + h * n + h * ca * u])
 }
 
+/// The tab shapes tried on side `a -> b`, best first (tallest, then steepest ends): heights
+/// from the full `min(height, side / 2)` down to `min_fraction` of it, base angles of 60, 45 and
+/// 30 degrees and a lean along the free angle `free_a` / `free_b` (degrees) outside the island at
+/// each end. Each comes with its height.
+pub fn shapes(a: DVec2, b: DVec2, options: &TabOptions, free_a: f64, free_b: f64) -> Shapes {
+    let mut out = Shapes {
+        list: [([DVec2::ZERO; 4], 0.0); MAX_SHAPES],
+        len: 0,
+    };
+    let l = (b - a).length();
+    if l <= 0.0 {
+        return out;
+    }
+    let full = options.height_mm.min(0.5 * l);
+    let (aa, na) = end_angles(free_a);
+    let (ab, nb) = end_angles(free_b);
+    let cot = |d: f64| 1.0 / d.to_radians().tan();
+    let (ca, cb) = (aa.map(cot), ab.map(cot));
+    let u = (b - a) / l;
+    let n = DVec2::new(u.y, -u.x);
+    for &frac in HEIGHTS
+        .iter()
+        .filter(|&&f| f >= options.min_fraction - 1e-12)
+    {
+        let h = frac * full;
+        for &x in &ca[..na] {
+            for &y in &cb[..nb] {
+                if l - h * (x + y) < 0.1 * l {
+                    continue;
+                }
+                out.list[out.len] = ([a, b, b + h * n - h * y * u, a + h * n + h * x * u], h);
+                out.len += 1;
+            }
+        }
+    }
+    out
+}
+
+const MAX_SHAPES: usize = HEIGHTS.len() * 16;
+
+/// The tab shapes of [`shapes`], best first.
+pub struct Shapes {
+    list: [([DVec2; 4], f64); MAX_SHAPES],
+    len: usize,
+}
+
+impl std::ops::Deref for Shapes {
+    type Target = [([DVec2; 4], f64)];
+    fn deref(&self) -> &Self::Target {
+        &self.list[..self.len]
+    }
+}
+
+/// The owner face of the first placed tab of `ix` that `poly` overlaps.
+fn tab_hit(poly: &[DVec2; 4], ix: &IslandIndex, eps: f64, cand: &mut Vec<u32>) -> Option<u32> {
+    let (lo, hi) = bounds(poly);
+    ix.tabs.query(lo, hi, cand);
+    cand.iter().find_map(|&c| {
+        let (side, ref other) = ix.tab_list[c as usize];
+        convex_overlap(poly, other, eps).then_some(side / 3)
+    })
+}
+
+/// The face of island `isl` (indexed by `ix`) that `poly` overlaps first, if any.
+fn face_hit(
+    poly: &[DVec2; 4],
+    isl: &crate::islands::Island,
+    ix: &IslandIndex,
+    eps: f64,
+    cand: &mut Vec<u32>,
+) -> Option<u32> {
+    let (lo, hi) = bounds(poly);
+    ix.faces.query(lo, hi, cand);
+    cand.iter().find_map(|&c| {
+        let tri = &isl.corners[c as usize];
+        let (tlo, thi) = bounds(tri);
+        (boxes_overlap(lo, hi, tlo, thi, eps) && convex_overlap(poly, tri, eps))
+            .then(|| isl.faces[c as usize])
+    })
+}
+
+/// The best tab on side `s` (the tallest, then steepest, clear of the island's faces and, with
+/// `with_tabs`, of its placed tabs), or the face in the way of the tallest.
+fn best_tab(
+    net: &Net,
+    s: u32,
+    ix: &IslandIndex,
+    options: &TabOptions,
+    eps: f64,
+    with_tabs: bool,
+    cand: &mut Vec<u32>,
+) -> Result<Tab, u32> {
+    let isl = &net.islands[net.face_island[(s / 3) as usize] as usize];
+    let (a, b) = net.side(s);
+    let fa = free_angle(&isl.corners, &ix.faces, a, b - a, true, cand, |_| true);
+    let fb = free_angle(&isl.corners, &ix.faces, b, a - b, false, cand, |_| true);
+    let list = shapes(a, b, options, fa, fb);
+    let mut test = |poly: &[DVec2; 4]| {
+        face_hit(poly, isl, ix, eps, cand).or_else(|| {
+            if with_tabs {
+                tab_hit(poly, ix, eps, cand)
+            } else {
+                None
+            }
+        })
+    };
+    let tab = |k: usize| Tab {
+        side: s,
+        polygon: list[k].0,
+        height: list[k].1,
+    };
+    let Some(first) = list.first() else {
+        return Err(s / 3);
+    };
+    let blocker = match test(&first.0) {
+        None => return Ok(tab(0)),
+        Some(f) => f,
+    };
+    // The lowest tabs next: when none of them fits, none does.
+    let low = list[list.len() - 1].1;
+    let mut fit = None;
+    for k in (1..list.len()).rev() {
+        if list[k].1 > low + 1e-12 {
+            break;
+        }
+        if test(&list[k].0).is_none() {
+            fit = Some(k);
+            break;
+        }
+    }
+    let Some(fit) = fit else {
+        return Err(blocker);
+    };
+    for k in 1..fit {
+        if test(&list[k].0).is_none() {
+            return Ok(tab(k));
+        }
+    }
+    Ok(tab(fit))
+}
+
 struct IslandIndex {
     faces: Grid,
     tabs: Grid,
     tab_list: Vec<(u32, [DVec2; 4])>,
 }
 
-/// The free angle outside the island at both ends of every boundary side, degrees.
-fn free_angles(net: &Net, gluing: &Gluing) -> HashMap<u32, (f64, f64)> {
-    let mut out = HashMap::new();
+/// The free angle outside the faces `corners` (found through `grid`; `take` says which count)
+/// at point `at`, turning from direction `from` clockwise (`cw`) or counter-clockwise to the
+/// nearest face side there, degrees, at most 180.
+pub fn free_angle(
+    corners: &[[DVec2; 3]],
+    grid: &Grid,
+    at: DVec2,
+    from: DVec2,
+    cw: bool,
+    cand: &mut Vec<u32>,
+    take: impl Fn(u32) -> bool,
+) -> f64 {
+    let tol = 1e-6;
+    grid.query(at - DVec2::splat(tol), at + DVec2::splat(tol), cand);
     let tau = std::f64::consts::TAU;
-    let wrap = |mut x: f64| {
-        while x <= 0.0 {
-            x += tau;
+    let base = from.to_angle();
+    let mut best = std::f64::consts::PI;
+    for &c in cand.iter() {
+        if !take(c) {
+            continue;
         }
-        while x > tau {
-            x -= tau;
-        }
-        x
-    };
-    for i in 0..net.islands.len() {
-        let b = boundary(net, gluing, i);
-        for &s in &b.sides {
-            let (a, e) = net.side(s);
-            let u = e - a;
-            let at_a = b.prev.get(&s).map_or(180.0, |&p| {
-                let (z, _) = net.side(p);
-                wrap(u.to_angle() - (z - a).to_angle()).to_degrees()
-            });
-            let at_b = b.next.get(&s).map_or(180.0, |&n| {
-                let (_, c) = net.side(n);
-                wrap((c - e).to_angle() - (-u).to_angle()).to_degrees()
-            });
-            out.insert(s, (at_a, at_b));
+        let t = &corners[c as usize];
+        for k in 0..3 {
+            if t[k].distance(at) > tol {
+                continue;
+            }
+            for d in [t[(k + 1) % 3] - t[k], t[(k + 2) % 3] - t[k]] {
+                let mut a = if cw {
+                    base - d.to_angle()
+                } else {
+                    d.to_angle() - base
+                };
+                while a <= 1e-12 {
+                    a += tau;
+                }
+                while a > tau {
+                    a -= tau;
+                }
+                best = best.min(a);
+            }
         }
     }
-    out
+    best.to_degrees()
 }
 
-fn end_angles(free: f64) -> Vec<f64> {
-    let mut v: Vec<f64> = ANGLES.iter().copied().filter(|&a| a < free - 0.5).collect();
-    let lean = (free - 1.0).min(60.0);
-    if lean >= 1.0 && !v.contains(&lean) {
-        v.push(lean);
+/// The base angles tried at an end whose free angle is `free` degrees, steepest first: 60, 45
+/// and 30 where they fit, and a lean one degree inside the free angle (at most 60).
+fn end_angles(free: f64) -> ([f64; 4], usize) {
+    let mut v = [0.0; 4];
+    let mut n = 0;
+    for a in ANGLES {
+        if a < free - 0.5 {
+            v[n] = a;
+            n += 1;
+        }
     }
-    v.sort_by(|a, b| b.total_cmp(a));
-    v
+    let lean = (free - 1.0).min(60.0);
+    if lean >= 1.0 && !v[..n].contains(&lean) {
+        v[n] = lean;
+        n += 1;
+    }
+    v[..n].sort_by(|a, b| b.total_cmp(a));
+    (v, n)
 }
 
 /// Places tabs on every cut edge of `net`; see the module docs. `eps` is the overlap tolerance.
-/// `keep` carries the tabs of an earlier call and which islands changed since (by current island
-/// index): tabs of edges between unchanged islands stay as they were. Returns the tabs and the
-/// edges that got none.
+/// `keep` carries the tabs of an earlier call on the same net cut into more islands since (by
+/// [`crate::split::cut_fold`], which keeps every face where it was): they stay where their edge
+/// is still cut, as an island that only lost faces still has room for them, and only the new
+/// cut edges and those that had no tab get one. Returns the tabs and the edges that got none.
 pub fn place_tabs(
     net: &Net,
     gluing: &Gluing,
     options: &TabOptions,
     eps: f64,
-    keep: Option<(&[Tab], &[bool])>,
+    keep: Option<&[Tab]>,
 ) -> (Vec<Tab>, Vec<Conflict>) {
     if options.mode == TabMode::None {
         return (Vec::new(), Vec::new());
@@ -163,7 +327,6 @@ pub fn place_tabs(
         g.iter().sum::<f64>() / g.len().max(1) as f64
     };
     let cell = (1.5 * mean).max(options.height_mm).max(1e-6);
-    let free = free_angles(net, gluing);
     let mut index: Vec<IslandIndex> = net
         .islands
         .iter()
@@ -180,62 +343,16 @@ pub fn place_tabs(
             }
         })
         .collect();
-    let mut candidates = Vec::new();
-    // The best tab on side s: Ok(tab) or Err(blocking face); `with_tabs` also avoids placed tabs.
-    let mut best = |s: u32, index: &[IslandIndex], with_tabs: bool| -> Result<Tab, u32> {
-        let isl = net.face_island[(s / 3) as usize] as usize;
-        let (a, b) = net.side(s);
-        let full = options.height_mm.min(0.5 * (b - a).length());
-        let (fa, fb) = free.get(&s).copied().unwrap_or((180.0, 180.0));
-        let (aa, ab) = (end_angles(fa), end_angles(fb));
-        let ix = &index[isl];
-        let mut blocker = None;
-        for &frac in HEIGHTS
-            .iter()
-            .filter(|&&f| f >= options.min_fraction - 1e-12)
-        {
-            for &al in &aa {
-                for &be in &ab {
-                    let Some(poly) = trapezoid(a, b, frac * full, al, be) else {
-                        continue;
-                    };
-                    let (lo, hi) = bounds(&poly);
-                    let mut hit = None;
-                    ix.faces.query(lo, hi, &mut candidates);
-                    for &c in &candidates {
-                        let tri = &net.islands[isl].corners[c as usize];
-                        let (tlo, thi) = bounds(tri);
-                        if boxes_overlap(lo, hi, tlo, thi, eps) && convex_overlap(&poly, tri, eps) {
-                            hit = Some(net.islands[isl].faces[c as usize]);
-                            break;
-                        }
-                    }
-                    if hit.is_none() && with_tabs {
-                        ix.tabs.query(lo, hi, &mut candidates);
-                        for &c in &candidates {
-                            let (side, ref other) = ix.tab_list[c as usize];
-                            if convex_overlap(&poly, other, eps) {
-                                hit = Some(side / 3);
-                                break;
-                            }
-                        }
-                    }
-                    match hit {
-                        None => {
-                            return Ok(Tab {
-                                side: s,
-                                polygon: poly,
-                                height: frac * full,
-                            });
-                        }
-                        Some(f) => {
-                            blocker.get_or_insert(f);
-                        }
-                    }
-                }
-            }
-        }
-        Err(blocker.unwrap_or(s / 3))
+    let best = |s: u32, index: &[IslandIndex], with_tabs: bool, cand: &mut Vec<u32>| {
+        best_tab(
+            net,
+            s,
+            &index[net.face_island[(s / 3) as usize] as usize],
+            options,
+            eps,
+            with_tabs,
+            cand,
+        )
     };
     let add = |t: &Tab, index: &mut [IslandIndex]| {
         let isl = net.face_island[(t.side / 3) as usize] as usize;
@@ -245,20 +362,13 @@ pub fn place_tabs(
         ix.tab_list.push((t.side, t.polygon));
     };
     let mut tabs = Vec::new();
-    let island_of = |h: u32| net.face_island[(h / 3) as usize] as usize;
-    let mut kept_pair: HashMap<u32, ()> = HashMap::new();
-    if let Some((old, changed)) = keep {
+    let mut kept_pair: crate::overlap::FastSet<u32> = Default::default();
+    if let Some(old) = keep {
         for t in old {
-            let p = gluing.partner[t.side as usize];
-            let unchanged = |h: u32| !changed.get(island_of(h)).copied().unwrap_or(true);
-            if !net.fold[t.side as usize]
-                && !net.closed[t.side as usize]
-                && unchanged(t.side)
-                && unchanged(p)
-            {
+            if !net.fold[t.side as usize] && !net.closed[t.side as usize] {
                 add(t, &mut index);
                 tabs.push(t.clone());
-                kept_pair.insert(t.side.min(p), ());
+                kept_pair.insert(t.side.min(gluing.partner[t.side as usize]));
             }
         }
     }
@@ -266,31 +376,40 @@ pub fn place_tabs(
     let pairs: Vec<(u32, u32)> = net
         .cut_pairs(gluing)
         .into_iter()
-        .filter(|(h, _)| !kept_pair.contains_key(h))
+        .filter(|(h, _)| !kept_pair.contains(h))
         .collect();
-    let room: Vec<(bool, bool)> = pairs
-        .iter()
-        .map(|&(h, p)| {
-            (
-                best(h, &index, false).is_ok(),
-                best(p, &index, false).is_ok(),
-            )
+    let first: Vec<(Result<Tab, u32>, Result<Tab, u32>)> = pairs
+        .par_iter()
+        .map_init(Vec::new, |cand, &(h, p)| {
+            (best(h, &index, false, cand), best(p, &index, false, cand))
         })
         .collect();
+    let room: Vec<(bool, bool)> = first.iter().map(|(a, b)| (a.is_ok(), b.is_ok())).collect();
     let mut order: Vec<usize> = (0..pairs.len()).collect();
     order.sort_by_key(|&i| (u8::from(room[i].0) + u8::from(room[i].1), i));
     let mut conflicts = Vec::new();
+    let mut candidates = Vec::new();
+    // The tab found without other tabs, when no placed tab is in its way, else a new search.
+    let again = |s: u32, found: &Result<Tab, u32>, index: &[IslandIndex], cand: &mut Vec<u32>| {
+        if let Ok(t) = found {
+            let ix = &index[net.face_island[(s / 3) as usize] as usize];
+            if tab_hit(&t.polygon, ix, eps, cand).is_none() {
+                return Ok(t.clone());
+            }
+        }
+        best(s, index, true, cand)
+    };
     for i in order {
         let (h, p) = pairs[i];
         match options.mode {
             TabMode::One => {
                 let th = if room[i].0 {
-                    best(h, &index, true)
+                    again(h, &first[i].0, &index, &mut candidates)
                 } else {
                     Err(h / 3)
                 };
                 let tp = if room[i].1 {
-                    best(p, &index, true)
+                    again(p, &first[i].1, &index, &mut candidates)
                 } else {
                     Err(p / 3)
                 };
@@ -298,7 +417,9 @@ pub fn place_tabs(
                     (Ok(x), Ok(y)) => Some(if y.height > x.height + 1e-9 { y } else { x }),
                     (Ok(x), Err(_)) | (Err(_), Ok(x)) => Some(x),
                     (Err(_), Err(_)) => {
-                        let b = best(h, &index, true).err().unwrap_or(h / 3);
+                        let b = best(h, &index, true, &mut candidates)
+                            .err()
+                            .unwrap_or(h / 3);
                         conflicts.push(Conflict {
                             face: h / 3,
                             blocker: b,
@@ -315,7 +436,7 @@ pub fn place_tabs(
                 let mut any = false;
                 let mut first_blocker = None;
                 for s in [h, p] {
-                    match best(s, &index, true) {
+                    match best(s, &index, true, &mut candidates) {
                         Ok(t) => {
                             add(&t, &mut index);
                             tabs.push(t);

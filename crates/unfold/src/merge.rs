@@ -1,0 +1,1149 @@
+//! Merging islands once every cut edge has its tab: islands, or branches of islands, are glued
+//! onto a neighbour along a cut edge between them whenever the result passes the exact checks, so
+//! the net keeps every law and ends with fewer islands.
+//!
+//! The spanning forest of [`crate::islands`] refuses joins by rules of thumb about the room tabs
+//! will need (the slit rules), and [`crate::split`] cuts islands whose tabs found no room. Here a
+//! join is judged on the real drawing instead. A *move* takes a part of an island (the whole
+//! island, or the branch on one side of one of its folds, which is then cut) and glues it rigidly
+//! onto another island along a cut edge between them (the only motion allowed: the one that lays
+//! one copy of the edge on the other, reversed; nothing is mirrored). It is kept only when
+//! - no face of the moved part overlaps a face of the island it joins
+//!   ([`crate::overlap::convex_overlap`]);
+//! - every tab still has room: the tab on the glued edge goes (it is a fold now), tabs of edges
+//!   whose two copies now meet within `close_mm` go (closed seams, as
+//!   [`crate::islands::close_seams`]), and every tab that now covers a face or another tab, and
+//!   the new cut edge of a branch move (and any closed seam it reopens), gets a tab placed again,
+//!   on either side of its edge (the side in another island included), with the shapes of
+//!   [`crate::tabs::shapes`] down to the lowest allowed height; if one finds no room the move is
+//!   refused;
+//! - every island involved still fits the printable area with its tabs.
+//!
+//! Whole islands are joined first, smallest island first (small islands are the fiddly ones to
+//! build), in passes until one joins nothing. Then each island of at most `dissolve_faces` faces,
+//! smallest first, is dissolved: its branches, smallest first, move onto neighbouring islands
+//! one at a time until the rest joins whole (one island fewer) or nothing moves (the same count).
+//! A move never adds an island. In [`TabMode::Both`] nothing is merged.
+
+use crate::flatten::join_motion;
+use crate::geom::{Rigid, convex_hull, fitting_box};
+use crate::gluing::{Gluing, NONE};
+use crate::islands::{Island, Net};
+use crate::overlap::{FastMap, FastSet, Grid, bounds, boxes_overlap, convex_overlap};
+use crate::tabs::{Tab, TabMode, TabOptions, shapes};
+use glam::DVec2;
+
+/// Settings for [`merge_islands`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MergeOptions {
+    /// Overlap tolerance, mm.
+    pub eps_mm: f64,
+    /// Cut edges whose two copies meet within this distance are closed, mm.
+    pub close_mm: f64,
+    /// The printable area (width, height), mm.
+    pub page_mm: (f64, f64),
+    pub tabs: TabOptions,
+    /// Passes of whole-island joins at most.
+    pub max_passes: usize,
+    /// Islands of at most this many faces are dissolved branch by branch (0: none).
+    pub dissolve_faces: usize,
+    /// The largest branch moved at once, faces.
+    pub branch_faces: usize,
+    /// Rounds of dissolving (each over all small islands, smallest first).
+    pub dissolve_rounds: usize,
+}
+
+/// What [`merge_islands`] did.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+pub struct MergeStats {
+    /// Whole islands joined onto another.
+    pub merged: usize,
+    /// Branches moved from one island onto another.
+    pub branches_moved: usize,
+    /// Tabs placed again because a move covered them or cut a new edge.
+    pub tabs_placed: usize,
+    /// Seams closed by moves.
+    pub closed: usize,
+    /// Moves refused because faces would overlap, a tab found no room, or a page was too small.
+    pub refused_faces: usize,
+    pub refused_tabs: usize,
+    pub refused_page: usize,
+}
+
+struct Isl {
+    faces: Vec<u32>,
+    corners: Vec<[DVec2; 3]>,
+    face_grid: Grid,
+    /// Sides carrying a tab in this island (ids in `tab_grid`).
+    tabs: Vec<u32>,
+    tab_grid: Grid,
+    /// Bounding box of faces and tabs (never smaller than the truth: removed tabs and faces may
+    /// stay in it), and their convex hull when known.
+    lo: DVec2,
+    hi: DVec2,
+    hull: Option<Vec<DVec2>>,
+    cluster: u32,
+}
+
+/// Which faces of an island a check looks at: all, or those in (or out of) the moving part.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Sel {
+    All(usize),
+    Part(usize, bool),
+}
+
+impl Sel {
+    fn island(self) -> usize {
+        match self {
+            Sel::All(i) | Sel::Part(i, _) => i,
+        }
+    }
+}
+
+/// Where a side lies during a move: the joined island (target plus moved part, in the target's
+/// frame), the rest of the island the part leaves, or another island.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Loc {
+    Joined,
+    Rest,
+    Other(usize),
+}
+
+/// A move: (glued side, cut fold side or NONE, part size, target island).
+type MoveKey = (u32, u32, u32, u32);
+
+struct State<'a> {
+    gluing: &'a Gluing,
+    o: &'a MergeOptions,
+    cell: f64,
+    isl: Vec<Option<Isl>>,
+    island_of: Vec<u32>,
+    slot: Vec<u32>,
+    /// Tab polygon and height by side, in its island's frame.
+    tab: Vec<Option<([DVec2; 4], f64)>>,
+    fold: Vec<bool>,
+    closed: Vec<bool>,
+    /// Faces of the moving part (set during a move).
+    in_part: Vec<bool>,
+    /// How often each island lost faces (its face list was rebuilt).
+    shrunk: Vec<u32>,
+    /// Visit marks for [`State::branch`].
+    seen: Vec<u32>,
+    stamp: u32,
+    /// Moves refused for overlapping faces: (glued side, cut fold or NONE, part size, target).
+    /// The same part moved onto the same island (which only grows) overlaps again.
+    face_fail: FastSet<MoveKey>,
+    /// Moves refused for want of room for a tab, with the target's size then: not tried again
+    /// until the target changed (a heuristic: other islands may have changed too).
+    tab_fail: FastSet<(MoveKey, u32)>,
+    cand: Vec<u32>,
+}
+
+/// A move under test: `part` of island `from` (all of it when `cut` is None) onto island `to`,
+/// by motion `r` (from's frame to to's), `inv` its inverse.
+struct Move {
+    from: usize,
+    to: usize,
+    whole: bool,
+    r: Rigid,
+    inv: Rigid,
+}
+
+fn moved<const N: usize>(r: &Rigid, p: &[DVec2; N]) -> [DVec2; N] {
+    p.map(|q| r.apply(q))
+}
+
+fn fits(points: &[DVec2], page: (f64, f64)) -> bool {
+    fitting_box(points, &[], page.0, page.1).is_some()
+}
+
+/// Whether a box fits the page, turned by a quarter or not.
+fn box_fits(lo: DVec2, hi: DVec2, page: (f64, f64)) -> bool {
+    let d = hi - lo;
+    (d.x <= page.0 && d.y <= page.1) || (d.x <= page.1 && d.y <= page.0)
+}
+
+/// Bounds of a set of points, grown from `(lo, hi)`.
+fn grow_box(lo: DVec2, hi: DVec2, pts: &[DVec2]) -> (DVec2, DVec2) {
+    pts.iter().fold((lo, hi), |(l, h), &p| (l.min(p), h.max(p)))
+}
+
+impl State<'_> {
+    /// The convex hull of island `i`'s faces and tabs (computed when unknown).
+    fn hull_of(&mut self, i: usize) -> Vec<DVec2> {
+        let w = self.isl[i].as_ref().unwrap();
+        if let Some(h) = &w.hull {
+            return h.clone();
+        }
+        let mut pts: Vec<DVec2> = w.corners.iter().flatten().copied().collect();
+        for &s in &w.tabs {
+            pts.extend_from_slice(&self.tab[s as usize].unwrap().0);
+        }
+        let h = convex_hull(&pts);
+        self.isl[i].as_mut().unwrap().hull = Some(h.clone());
+        h
+    }
+
+    fn len(&self, i: usize) -> usize {
+        self.isl[i].as_ref().map_or(0, |x| x.faces.len())
+    }
+
+    fn side_of(&self, h: u32) -> (DVec2, DVec2) {
+        let f = (h / 3) as usize;
+        let i = (h % 3) as usize;
+        let c = &self.isl[self.island_of[f] as usize]
+            .as_ref()
+            .unwrap()
+            .corners[self.slot[f] as usize];
+        (c[i], c[(i + 1) % 3])
+    }
+
+    fn takes(&self, sel: Sel, face: u32) -> bool {
+        match sel {
+            Sel::All(_) => true,
+            Sel::Part(_, want) => self.in_part[face as usize] == want,
+        }
+    }
+
+    /// Whether polygon `poly` (in the island's frame) overlaps a selected face.
+    fn hits_face(&mut self, sel: Sel, poly: &[DVec2]) -> bool {
+        let eps = self.o.eps_mm;
+        let w = self.isl[sel.island()].as_ref().unwrap();
+        let (lo, hi) = bounds(poly);
+        w.face_grid.query(lo, hi, &mut self.cand);
+        self.cand.iter().any(|&c| {
+            if !match sel {
+                Sel::All(_) => true,
+                Sel::Part(_, want) => self.in_part[w.faces[c as usize] as usize] == want,
+            } {
+                return false;
+            }
+            let t = &w.corners[c as usize];
+            let (tlo, thi) = bounds(t);
+            boxes_overlap(lo, hi, tlo, thi, eps) && convex_overlap(poly, t, eps)
+        })
+    }
+
+    /// Selected tabs (sides) that `poly` (in the island's frame) overlaps, skipping `skip`.
+    fn hit_tabs(&mut self, sel: Sel, poly: &[DVec2], skip: &[u32], out: &mut Vec<u32>) {
+        let eps = self.o.eps_mm;
+        let w = self.isl[sel.island()].as_ref().unwrap();
+        let (lo, hi) = bounds(poly);
+        w.tab_grid.query(lo, hi, &mut self.cand);
+        for &s in &self.cand {
+            if skip.contains(&s) || !self.takes(sel, s / 3) {
+                continue;
+            }
+            if let Some((t, _)) = &self.tab[s as usize]
+                && convex_overlap(poly, t, eps)
+            {
+                out.push(s);
+            }
+        }
+    }
+
+    /// The free angle outside the selected faces at point `at`, turning from direction `from`
+    /// clockwise (`cw`) or counter-clockwise to the nearest face side there, degrees (at most
+    /// 180).
+    fn free_angle(&mut self, sel: Sel, at: DVec2, from: DVec2, cw: bool) -> f64 {
+        let w = self.isl[sel.island()].as_ref().unwrap();
+        let in_part = &self.in_part;
+        crate::tabs::free_angle(
+            &w.corners,
+            &w.face_grid,
+            at,
+            from,
+            cw,
+            &mut self.cand,
+            |c| match sel {
+                Sel::All(_) => true,
+                Sel::Part(_, want) => in_part[w.faces[c as usize] as usize] == want,
+            },
+        )
+    }
+
+    /// The narrowest free angle (degrees) at one end of a side of length `l` that still takes
+    /// the lowest allowed tab (leaning one degree inside it, 60 degrees at the other end).
+    fn narrowest(&self, l: f64) -> f64 {
+        let t = &self.o.tabs;
+        let h = t.min_fraction * t.height_mm.min(0.5 * l);
+        if h <= 0.0 {
+            return 0.0;
+        }
+        let cot = (0.9 * l / h - 1.0 / 60f64.to_radians().tan()).max(1e-9);
+        (1.0 / cot).atan().to_degrees() + 1.0 - 1e-6
+    }
+
+    fn mover(&self, m: &Move) -> Sel {
+        if m.whole {
+            Sel::All(m.from)
+        } else {
+            Sel::Part(m.from, true)
+        }
+    }
+
+    fn locate(&self, m: &Move, s: u32) -> Loc {
+        let i = self.island_of[(s / 3) as usize] as usize;
+        if i == m.to || (i == m.from && (m.whole || self.in_part[(s / 3) as usize])) {
+            Loc::Joined
+        } else if i == m.from {
+            Loc::Rest
+        } else {
+            Loc::Other(i)
+        }
+    }
+
+    /// Side `s` in the frame of its location.
+    fn side_at(&self, m: &Move, s: u32) -> (DVec2, DVec2) {
+        let (a, b) = self.side_of(s);
+        if self.island_of[(s / 3) as usize] as usize == m.from && self.locate(m, s) == Loc::Joined {
+            (m.r.apply(a), m.r.apply(b))
+        } else {
+            (a, b)
+        }
+    }
+
+    /// Whether a tab polygon at `loc` is clear of faces and of tabs not in `skip`.
+    fn clear(&mut self, m: &Move, loc: Loc, poly: &[DVec2; 4], skip: &[u32]) -> bool {
+        let mut hits = Vec::new();
+        match loc {
+            Loc::Joined => {
+                let back = moved(&m.inv, poly);
+                let mover = self.mover(m);
+                if self.hits_face(Sel::All(m.to), poly) || self.hits_face(mover, &back) {
+                    return false;
+                }
+                self.hit_tabs(Sel::All(m.to), poly, skip, &mut hits);
+                self.hit_tabs(mover, &back, skip, &mut hits);
+            }
+            Loc::Rest => {
+                let rest = Sel::Part(m.from, false);
+                if self.hits_face(rest, poly) {
+                    return false;
+                }
+                self.hit_tabs(rest, poly, skip, &mut hits);
+            }
+            Loc::Other(i) => {
+                if self.hits_face(Sel::All(i), poly) {
+                    return false;
+                }
+                self.hit_tabs(Sel::All(i), poly, skip, &mut hits);
+            }
+        }
+        hits.is_empty()
+    }
+
+    fn free_at(&mut self, m: &Move, loc: Loc, at: DVec2, from: DVec2, cw: bool) -> f64 {
+        match loc {
+            Loc::Joined => {
+                let mover = self.mover(m);
+                let a = self.free_angle(Sel::All(m.to), at, from, cw);
+                let b = self.free_angle(mover, m.inv.apply(at), m.inv.rotate(from), cw);
+                a.min(b)
+            }
+            Loc::Rest => self.free_angle(Sel::Part(m.from, false), at, from, cw),
+            Loc::Other(i) => self.free_angle(Sel::All(i), at, from, cw),
+        }
+    }
+
+    /// Tries to move a part of an island onto another along cut edge side `e` (in the part) and
+    /// its partner; the part is the whole island of `e` when `cut` is None, else the branch
+    /// beyond fold side `cut` (whose face is in the branch). Commits and returns true when every
+    /// check passes.
+    fn try_move(&mut self, e: u32, cut: Option<(u32, &[u32])>, stats: &mut MergeStats) -> bool {
+        let pe = self.gluing.partner[e as usize];
+        let from = self.island_of[(e / 3) as usize] as usize;
+        let to = self.island_of[(pe / 3) as usize] as usize;
+        if from == to
+            || self.isl[from].as_ref().unwrap().cluster != self.isl[to].as_ref().unwrap().cluster
+        {
+            return false;
+        }
+        // The moving part.
+        let whole_faces;
+        let part: &[u32] = match cut {
+            None => {
+                whole_faces = self.isl[from].as_ref().unwrap().faces.clone();
+                &whole_faces
+            }
+            Some((_, p)) => p,
+        };
+        let key = (e, cut.map_or(NONE, |c| c.0), part.len() as u32, to as u32);
+        if self.face_fail.contains(&key) {
+            stats.refused_faces += 1;
+            return false;
+        }
+        let tab_key = (key, self.len(to) as u32);
+        if self.tab_fail.contains(&tab_key) {
+            stats.refused_tabs += 1;
+            return false;
+        }
+        let cut = cut.map(|c| c.0);
+        for &f in part {
+            self.in_part[f as usize] = true;
+        }
+        let (p0, p1) = self.side_of(pe);
+        let (q0, q1) = self.side_of(e);
+        let r = join_motion(p0, p1, q0, q1);
+        let m = Move {
+            from,
+            to,
+            whole: cut.is_none(),
+            r,
+            inv: r.inverse(),
+        };
+        let before = (stats.refused_faces, stats.refused_tabs);
+        let ok = self.check_and_commit(&m, e, pe, cut, part, stats);
+        for &f in part {
+            self.in_part[f as usize] = false;
+        }
+        if stats.refused_faces > before.0 {
+            self.face_fail.insert(key);
+        }
+        if stats.refused_tabs > before.1 {
+            self.tab_fail.insert(tab_key);
+        }
+        ok
+    }
+
+    /// The faces beyond fold side `g` (its face's side of the fold), by the island's folds.
+    fn branch(&mut self, g: u32) -> Vec<u32> {
+        self.stamp += 1;
+        let stamp = self.stamp;
+        let pg = self.gluing.partner[g as usize];
+        let mut out = vec![g / 3];
+        self.seen[(g / 3) as usize] = stamp;
+        self.seen[(pg / 3) as usize] = stamp;
+        let mut k = 0;
+        while k < out.len() {
+            let f = out[k];
+            k += 1;
+            for i in 0..3 {
+                let s = 3 * f + i;
+                if !self.fold[s as usize] {
+                    continue;
+                }
+                let nf = self.gluing.partner[s as usize] / 3;
+                if self.seen[nf as usize] != stamp {
+                    self.seen[nf as usize] = stamp;
+                    out.push(nf);
+                }
+            }
+        }
+        out
+    }
+
+    fn check_and_commit(
+        &mut self,
+        m: &Move,
+        e: u32,
+        pe: u32,
+        cut: Option<u32>,
+        part: &[u32],
+        stats: &mut MergeStats,
+    ) -> bool {
+        let (from, to, r) = (m.from, m.to, m.r);
+        let eps = self.o.eps_mm;
+        // Faces.
+        let corners_of = |st: &Self, f: u32| {
+            st.isl[from].as_ref().unwrap().corners[st.slot[f as usize] as usize]
+        };
+        for &f in part {
+            let t = moved(&r, &corners_of(self, f));
+            if self.hits_face(Sel::All(to), &t) {
+                stats.refused_faces += 1;
+                return false;
+            }
+        }
+
+        // Edges between the part and the target: closed seams; edges between the part and the
+        // rest: new cuts (the cut fold, and closed seams that reopen).
+        let mut closing: Vec<(u32, u32)> = Vec::new();
+        let mut new_cuts: Vec<u32> = Vec::new();
+        for &face in part {
+            for i in 0..3u32 {
+                let s = 3 * face + i;
+                let q = self.gluing.partner[s as usize];
+                if q == NONE || s == e {
+                    continue;
+                }
+                let qi = self.island_of[(q / 3) as usize] as usize;
+                if qi == from && !self.in_part[(q / 3) as usize] {
+                    if Some(s) == cut || self.closed[s as usize] {
+                        new_cuts.push(s);
+                    }
+                    continue;
+                }
+                if qi != to || self.fold[s as usize] || self.closed[s as usize] {
+                    continue;
+                }
+                let (a, b) = self.side_of(s);
+                let (c, d) = self.side_of(q);
+                let (a, b) = (r.apply(a), r.apply(b));
+                let (da, db) = (a.distance(d), b.distance(c));
+                if da <= self.o.close_mm && db <= self.o.close_mm {
+                    closing.push((s, q));
+                } else if self.o.tabs.mode == TabMode::One {
+                    // Two copies meeting at one end in a gap narrower than the leanest lowest
+                    // tab: neither can take a tab.
+                    let tol = 1e-6;
+                    let gap = if da <= tol {
+                        Some((b - a).angle_to(c - d).abs())
+                    } else if db <= tol {
+                        Some((a - b).angle_to(d - c).abs())
+                    } else {
+                        None
+                    };
+                    if let Some(g) = gap
+                        && g.to_degrees() < self.narrowest(a.distance(b))
+                    {
+                        stats.refused_tabs += 1;
+                        return false;
+                    }
+                }
+            }
+        }
+        let mut removed: Vec<u32> = vec![e, pe];
+        for &(s, q) in &closing {
+            removed.extend([s, q]);
+        }
+
+        let tabbed = self.o.tabs.mode == TabMode::One;
+        // Tabs covered by the move: the part's tabs on the target, the target's tabs on the part.
+        let mut conflicts: Vec<u32> = Vec::new();
+        if tabbed {
+            let part_tabs: Vec<u32> = self.isl[from]
+                .as_ref()
+                .unwrap()
+                .tabs
+                .iter()
+                .copied()
+                .filter(|&s| self.in_part[(s / 3) as usize] || m.whole)
+                .collect();
+            let mut hits = Vec::new();
+            for &s in &part_tabs {
+                if removed.contains(&s) {
+                    continue;
+                }
+                let poly = moved(&r, &self.tab[s as usize].unwrap().0);
+                hits.clear();
+                self.hit_tabs(Sel::All(to), &poly, &removed, &mut hits);
+                if !hits.is_empty() || self.hits_face(Sel::All(to), &poly) {
+                    conflicts.push(s);
+                }
+            }
+            for &f in part {
+                let t = moved(&r, &corners_of(self, f));
+                hits.clear();
+                self.hit_tabs(Sel::All(to), &t, &removed, &mut hits);
+                for &s in &hits {
+                    if !conflicts.contains(&s) {
+                        conflicts.push(s);
+                    }
+                }
+            }
+        }
+
+        // Place tabs for the covered ones and the new cuts, on either side of their edge.
+        let mut placed: Vec<(Loc, u32, [DVec2; 4], f64)> = Vec::new();
+        if tabbed {
+            let mut skip = removed.clone();
+            skip.extend_from_slice(&conflicts);
+            let todo: Vec<u32> = conflicts.iter().chain(&new_cuts).copied().collect();
+            for &c in &todo {
+                let pc = self.gluing.partner[c as usize];
+                let mut best: Option<(Loc, u32, [DVec2; 4], f64)> = None;
+                let mut sides: Vec<(u32, Loc, crate::tabs::Shapes)> = Vec::with_capacity(2);
+                for s in [c, pc] {
+                    let loc = self.locate(m, s);
+                    let (a, b) = self.side_at(m, s);
+                    let fa = self.free_at(m, loc, a, b - a, true);
+                    let fb = self.free_at(m, loc, b, a - b, false);
+                    let tabs = self.o.tabs;
+                    sides.push((s, loc, shapes(a, b, &tabs, fa, fb)));
+                }
+                // The lowest tabs first: when none of them has room, no tab has.
+                let mut any = false;
+                'low: for (_, loc, list) in &sides {
+                    let Some(low) = list.last().map(|x| x.1) else {
+                        continue;
+                    };
+                    for (poly, height) in list.iter().rev() {
+                        if *height > low + 1e-12 {
+                            break;
+                        }
+                        if self.clear(m, *loc, poly, &skip) {
+                            any = true;
+                            break 'low;
+                        }
+                    }
+                }
+                if !any {
+                    stats.refused_tabs += 1;
+                    return false;
+                }
+                for (s, loc, list) in &sides {
+                    let (s, loc) = (*s, *loc);
+                    for &(poly, height) in list.iter() {
+                        if best.as_ref().is_some_and(|x| x.3 >= height - 1e-9) {
+                            break;
+                        }
+                        if !self.clear(m, loc, &poly, &skip)
+                            || placed
+                                .iter()
+                                .any(|x| x.0 == loc && convex_overlap(&poly, &x.2, eps))
+                        {
+                            continue;
+                        }
+                        if let Loc::Other(i) = loc {
+                            let w = self.isl[i].as_ref().unwrap();
+                            let (lo, hi) = grow_box(w.lo, w.hi, &poly);
+                            if !box_fits(lo, hi, self.o.page_mm) {
+                                let mut pts = self.hull_of(i);
+                                pts.extend_from_slice(&poly);
+                                if !fits(&pts, self.o.page_mm) {
+                                    continue;
+                                }
+                            }
+                        }
+                        best = Some((loc, s, poly, height));
+                        break;
+                    }
+                }
+                match best {
+                    Some(b) => placed.push(b),
+                    None => {
+                        stats.refused_tabs += 1;
+                        return false;
+                    }
+                }
+            }
+        }
+
+        // The page: the joined island's box, or its hull when the box is too large.
+        let mut part_pts: Vec<DVec2> = Vec::new();
+        let (wt_lo, wt_hi) = {
+            let w = self.isl[to].as_ref().unwrap();
+            (w.lo, w.hi)
+        };
+        if m.whole {
+            let w = self.isl[from].as_ref().unwrap();
+            let (a, b) = (w.lo, w.hi);
+            part_pts.extend([a, DVec2::new(b.x, a.y), b, DVec2::new(a.x, b.y)].map(|q| r.apply(q)));
+        } else {
+            for &f in part {
+                part_pts.extend_from_slice(&moved(&r, &corners_of(self, f)));
+            }
+            for &s in &self.isl[from].as_ref().unwrap().tabs {
+                if self.in_part[(s / 3) as usize] {
+                    part_pts.extend_from_slice(&moved(&r, &self.tab[s as usize].unwrap().0));
+                }
+            }
+        }
+        for x in &placed {
+            if x.0 == Loc::Joined {
+                part_pts.extend_from_slice(&x.2);
+            }
+        }
+        let (mut j_lo, mut j_hi) = grow_box(wt_lo, wt_hi, &part_pts);
+        let mut j_hull = None;
+        if !box_fits(j_lo, j_hi, self.o.page_mm) {
+            let mut pts = self.hull_of(to);
+            if m.whole {
+                pts.extend(self.hull_of(from).iter().map(|&q| r.apply(q)));
+                pts.extend(part_pts[4..].iter().copied());
+            } else {
+                pts.extend_from_slice(&part_pts);
+            }
+            let h = convex_hull(&pts);
+            if !fits(&h, self.o.page_mm) {
+                stats.refused_page += 1;
+                return false;
+            }
+            (j_lo, j_hi) = bounds(&h);
+            j_hull = Some(h);
+        }
+        let (rest_lo, rest_hi) = if m.whole {
+            (DVec2::ZERO, DVec2::ZERO)
+        } else {
+            let w = self.isl[from].as_ref().unwrap();
+            let mut tab_pts: Vec<DVec2> = Vec::new();
+            for x in &placed {
+                if x.0 == Loc::Rest {
+                    tab_pts.extend_from_slice(&x.2);
+                }
+            }
+            let (lo, hi) = grow_box(w.lo, w.hi, &tab_pts);
+            if !box_fits(lo, hi, self.o.page_mm) {
+                let mut pts: Vec<DVec2> = tab_pts;
+                for (k, &f) in w.faces.iter().enumerate() {
+                    if !self.in_part[f as usize] {
+                        pts.extend_from_slice(&w.corners[k]);
+                    }
+                }
+                for &s in &w.tabs {
+                    if !self.in_part[(s / 3) as usize] && !conflicts.contains(&s) {
+                        pts.extend_from_slice(&self.tab[s as usize].unwrap().0);
+                    }
+                }
+                if !fits(&pts, self.o.page_mm) {
+                    stats.refused_page += 1;
+                    return false;
+                }
+            }
+            (lo, hi)
+        };
+
+        // Commit.
+        if m.whole {
+            stats.merged += 1;
+        } else {
+            stats.branches_moved += 1;
+        }
+        stats.closed += closing.len();
+        stats.tabs_placed += placed.len();
+        self.fold[e as usize] = true;
+        self.fold[pe as usize] = true;
+        if let Some(g) = cut {
+            let pg = self.gluing.partner[g as usize];
+            self.fold[g as usize] = false;
+            self.fold[pg as usize] = false;
+        }
+        for &s in &new_cuts {
+            let q = self.gluing.partner[s as usize];
+            self.closed[s as usize] = false;
+            self.closed[q as usize] = false;
+        }
+        for &(s, q) in &closing {
+            self.closed[s as usize] = true;
+            self.closed[q as usize] = true;
+        }
+        let mut gone: Vec<u32> = removed;
+        gone.extend_from_slice(&conflicts);
+        for &s in &gone {
+            if let Some((poly, _)) = self.tab[s as usize].take() {
+                let home = self.island_of[(s / 3) as usize] as usize;
+                let w = self.isl[home].as_mut().unwrap();
+                let (lo, hi) = bounds(&poly);
+                w.tab_grid.remove(lo, hi, s);
+                w.tabs.retain(|&x| x != s);
+            }
+        }
+        // Faces and tabs of the part into the target.
+        let old = self.isl[from].take().unwrap();
+        let mut rest = Isl {
+            faces: Vec::new(),
+            corners: Vec::new(),
+            face_grid: Grid::new(self.cell),
+            tabs: Vec::new(),
+            tab_grid: Grid::new(self.cell),
+            lo: rest_lo,
+            hi: rest_hi,
+            hull: None,
+            cluster: old.cluster,
+        };
+        {
+            let wt = self.isl[to].as_mut().unwrap();
+            for (&face, t) in old.faces.iter().zip(&old.corners) {
+                let (dst, t) = if m.whole || self.in_part[face as usize] {
+                    (&mut *wt, moved(&r, t))
+                } else {
+                    (&mut rest, *t)
+                };
+                let id = dst.faces.len() as u32;
+                let (lo, hi) = bounds(&t);
+                dst.face_grid.insert(lo, hi, id);
+                self.island_of[face as usize] = if m.whole || self.in_part[face as usize] {
+                    to as u32
+                } else {
+                    from as u32
+                };
+                self.slot[face as usize] = id;
+                dst.faces.push(face);
+                dst.corners.push(t);
+            }
+            for &s in &old.tabs {
+                let Some((poly, hgt)) = self.tab[s as usize] else {
+                    continue;
+                };
+                let (dst, poly) = if m.whole || self.in_part[(s / 3) as usize] {
+                    (&mut *wt, moved(&r, &poly))
+                } else {
+                    (&mut rest, poly)
+                };
+                let (lo, hi) = bounds(&poly);
+                dst.tab_grid.insert(lo, hi, s);
+                dst.tabs.push(s);
+                self.tab[s as usize] = Some((poly, hgt));
+            }
+            wt.lo = j_lo;
+            wt.hi = j_hi;
+            wt.hull = j_hull;
+        }
+        if !m.whole {
+            self.isl[from] = Some(rest);
+            self.shrunk[from] += 1;
+        }
+        for (loc, s, poly, height) in placed {
+            let i = match loc {
+                Loc::Joined => to,
+                Loc::Rest => from,
+                Loc::Other(i) => i,
+            };
+            let w = self.isl[i].as_mut().unwrap();
+            let (lo, hi) = bounds(&poly);
+            w.tab_grid.insert(lo, hi, s);
+            w.tabs.push(s);
+            if let Loc::Other(_) = loc {
+                (w.lo, w.hi) = grow_box(w.lo, w.hi, &poly);
+                w.hull = None;
+            }
+            self.tab[s as usize] = Some((poly, height));
+        }
+        true
+    }
+
+    /// Cut sides of island `i`'s faces whose partner lies in another island.
+    fn outer_sides(&self, i: usize, faces: &[u32]) -> Vec<u32> {
+        let mut out = Vec::new();
+        for &f in faces {
+            for k in 0..3 {
+                let s = 3 * f + k;
+                let q = self.gluing.partner[s as usize];
+                if q != NONE
+                    && !self.fold[s as usize]
+                    && !self.closed[s as usize]
+                    && self.island_of[(q / 3) as usize] as usize != i
+                {
+                    out.push(s);
+                }
+            }
+        }
+        out
+    }
+
+    /// Whether face `f` (of the island of side `e`) overlaps the island of `e`'s partner when
+    /// moved onto it along `e`. Answers are kept in `cache` while that island only grows (a
+    /// blocked face stays blocked; a clear one is checked again against the new faces).
+    fn blocked(&mut self, e: u32, f: u32, cache: &mut FastMap<u32, Blocked>) -> bool {
+        let pe = self.gluing.partner[e as usize];
+        let from = self.island_of[(e / 3) as usize] as usize;
+        let to = self.island_of[(pe / 3) as usize] as usize;
+        let to_len = self.len(to);
+        let stale = cache
+            .get(&e)
+            .is_none_or(|b| !(b.to == to && b.shrunk == self.shrunk[to]));
+        if stale {
+            let (p0, p1) = self.side_of(pe);
+            let (q0, q1) = self.side_of(e);
+            cache.insert(
+                e,
+                Blocked {
+                    to,
+                    shrunk: self.shrunk[to],
+                    r: join_motion(p0, p1, q0, q1),
+                    state: Default::default(),
+                },
+            );
+        }
+        let b = cache.get_mut(&e).unwrap();
+        let (blocked, checked) = b.state.get(&f).copied().unwrap_or((false, 0));
+        if blocked || checked == to_len {
+            return blocked;
+        }
+        let eps = self.o.eps_mm;
+        let w = self.isl[from].as_ref().unwrap();
+        let wt = self.isl[to].as_ref().unwrap();
+        let t = moved(&b.r, &w.corners[self.slot[f as usize] as usize]);
+        let (lo, hi) = bounds(&t);
+        let hit = if checked == 0 {
+            wt.face_grid.query(lo, hi, &mut self.cand);
+            self.cand.iter().any(|&c| {
+                let u = &wt.corners[c as usize];
+                let (ulo, uhi) = bounds(u);
+                boxes_overlap(lo, hi, ulo, uhi, eps) && convex_overlap(&t, u, eps)
+            })
+        } else {
+            wt.corners[checked..].iter().any(|u| {
+                let (ulo, uhi) = bounds(u);
+                boxes_overlap(lo, hi, ulo, uhi, eps) && convex_overlap(&t, u, eps)
+            })
+        };
+        b.state.insert(f, (hit, to_len));
+        hit
+    }
+
+    /// Moves branches of island `i` onto neighbours, then the rest whole; true when it is gone.
+    fn dissolve(&mut self, i: usize, stats: &mut MergeStats) -> bool {
+        let mut cache: FastMap<u32, Blocked> = Default::default();
+        let limit = self.o.branch_faces;
+        loop {
+            let Some(w) = self.isl[i].as_ref() else {
+                return true;
+            };
+            let faces = w.faces.clone();
+            let m = faces.len();
+            // The fold tree from slot 0: parent fold side (in the child), preorder, subtree sizes.
+            let mut parent: Vec<u32> = vec![NONE; m];
+            let mut order: Vec<u32> = Vec::with_capacity(m);
+            let mut tin = vec![0usize; m];
+            let mut size = vec![1usize; m];
+            {
+                let mut visited = vec![false; m];
+                let mut stack = vec![0u32];
+                visited[0] = true;
+                while let Some(k) = stack.pop() {
+                    tin[k as usize] = order.len();
+                    order.push(k);
+                    let f = faces[k as usize];
+                    for j in 0..3 {
+                        let s = 3 * f + j;
+                        if !self.fold[s as usize] {
+                            continue;
+                        }
+                        let q = self.gluing.partner[s as usize];
+                        let c = self.slot[(q / 3) as usize];
+                        if !visited[c as usize] {
+                            visited[c as usize] = true;
+                            parent[c as usize] = q;
+                            stack.push(c);
+                        }
+                    }
+                }
+                for &k in order.iter().rev() {
+                    let q = parent[k as usize];
+                    if q != NONE {
+                        let pk = self.slot[(self.gluing.partner[q as usize] / 3) as usize];
+                        size[pk as usize] += size[k as usize];
+                    }
+                }
+            }
+            // Candidate moves, whole island first, then the smallest branches (up to `limit`
+            // faces) containing the face of the glued side: (branch, size, e, fold side).
+            let mut cands: Vec<(bool, usize, u32, u32)> = Vec::new();
+            // Slots whose subtree leaves at most `limit` faces outside it.
+            let big: Vec<usize> = (1..m).filter(|&k| m - size[k] <= limit).collect();
+            for e in self.outer_sides(i, &faces) {
+                cands.push((false, m, e, NONE));
+                let se = self.slot[(e / 3) as usize] as usize;
+                let te = tin[se];
+                // Subtrees holding the side's face: its own and its ancestors', while small.
+                let mut k = se;
+                while parent[k] != NONE && size[k] <= limit {
+                    cands.push((true, size[k], e, parent[k]));
+                    k = self.slot[(self.gluing.partner[parent[k] as usize] / 3) as usize] as usize;
+                }
+                // The rest outside a large subtree that does not hold it.
+                for &k in &big {
+                    if !(tin[k]..tin[k] + size[k]).contains(&te) {
+                        cands.push((
+                            true,
+                            m - size[k],
+                            e,
+                            self.gluing.partner[parent[k] as usize],
+                        ));
+                    }
+                }
+            }
+            cands.sort_unstable();
+            // After a move, the other candidates of the same size are still tried (when their
+            // branch is unchanged) before the candidates are made again.
+            let mut moved: Option<usize> = None;
+            'cands: for &(branch, size, e, g) in &cands {
+                if moved.is_some_and(|k| size > k) {
+                    break;
+                }
+                if moved.is_some() {
+                    let pe = self.gluing.partner[e as usize];
+                    if self.isl[i].is_none()
+                        || self.island_of[(e / 3) as usize] as usize != i
+                        || self.island_of[(pe / 3) as usize] as usize == i
+                        || self.fold[e as usize]
+                        || !self.fold[g as usize]
+                    {
+                        continue;
+                    }
+                }
+                let part = if branch {
+                    self.branch(g)
+                } else {
+                    faces.clone()
+                };
+                if moved.is_some() && (part.len() != size || !part.contains(&(e / 3))) {
+                    continue;
+                }
+                for &f in &part {
+                    if self.blocked(e, f, &mut cache) {
+                        continue 'cands;
+                    }
+                }
+                if !branch {
+                    if self.try_move(e, None, stats) {
+                        return true;
+                    }
+                    continue;
+                }
+                if self.try_move(e, Some((g, &part)), stats) {
+                    moved = Some(size);
+                }
+            }
+            if moved.is_none() {
+                return false;
+            }
+        }
+    }
+}
+
+/// What is known about moving faces of one island onto another along one cut edge.
+struct Blocked {
+    to: usize,
+    shrunk: u32,
+    r: Rigid,
+    /// By face: whether it overlaps, and how many faces of `to` it was checked against.
+    state: FastMap<u32, (bool, usize)>,
+}
+
+/// Joins islands of `net` while the net keeps every law (see the module docs). `tabs` are the
+/// placed tabs (one per cut edge in [`TabMode::One`]); returns the new tabs, in the new island
+/// frames, sorted by side.
+pub fn merge_islands(
+    net: &mut Net,
+    gluing: &Gluing,
+    tabs: Vec<Tab>,
+    options: &MergeOptions,
+) -> (Vec<Tab>, MergeStats) {
+    let mut stats = MergeStats::default();
+    if options.tabs.mode == TabMode::Both || net.islands.len() < 2 {
+        return (tabs, stats);
+    }
+    let n = net.face_island.len();
+    let mean = {
+        let g: Vec<f64> = gluing.length.iter().copied().filter(|&l| l > 0.0).collect();
+        g.iter().sum::<f64>() / g.len().max(1) as f64
+    };
+    let cell = (1.5 * mean).max(options.tabs.height_mm).max(1e-6);
+    let mut tab: Vec<Option<([DVec2; 4], f64)>> = vec![None; 3 * n];
+    let mut island_tabs: Vec<Vec<u32>> = vec![Vec::new(); net.islands.len()];
+    for t in &tabs {
+        tab[t.side as usize] = Some((t.polygon, t.height));
+        island_tabs[net.face_island[(t.side / 3) as usize] as usize].push(t.side);
+    }
+    let isl: Vec<Option<Isl>> = net
+        .islands
+        .iter()
+        .zip(island_tabs)
+        .map(|(i, sides)| {
+            let mut face_grid = Grid::new(cell);
+            let mut pts: Vec<DVec2> = Vec::with_capacity(3 * i.faces.len());
+            for (k, t) in i.corners.iter().enumerate() {
+                let (lo, hi) = bounds(t);
+                face_grid.insert(lo, hi, k as u32);
+                pts.extend_from_slice(t);
+            }
+            let mut tab_grid = Grid::new(cell);
+            for &s in &sides {
+                let poly = tab[s as usize].unwrap().0;
+                let (lo, hi) = bounds(&poly);
+                tab_grid.insert(lo, hi, s);
+                pts.extend_from_slice(&poly);
+            }
+            let (lo, hi) = bounds(&pts);
+            Some(Isl {
+                faces: i.faces.clone(),
+                corners: i.corners.clone(),
+                face_grid,
+                tabs: sides,
+                tab_grid,
+                lo,
+                hi,
+                hull: None,
+                cluster: i.cluster,
+            })
+        })
+        .collect();
+    let mut st = State {
+        gluing,
+        o: options,
+        cell,
+        isl,
+        island_of: net.face_island.clone(),
+        slot: net.face_slot.clone(),
+        tab,
+        fold: std::mem::take(&mut net.fold),
+        closed: std::mem::take(&mut net.closed),
+        in_part: vec![false; n],
+        seen: vec![0; n],
+        stamp: 0,
+        shrunk: vec![0; net.islands.len()],
+        face_fail: Default::default(),
+        tab_fail: Default::default(),
+        cand: Vec::new(),
+    };
+    for _ in 0..options.max_passes {
+        // Every cut edge between two islands, smallest island first, from the smaller one.
+        let mut pairs: Vec<(usize, usize, u32)> = (0..3 * n as u32)
+            .filter_map(|h| {
+                let p = gluing.partner[h as usize];
+                if p == NONE || st.fold[h as usize] || st.closed[h as usize] {
+                    return None;
+                }
+                let (a, b) = (
+                    st.island_of[(h / 3) as usize] as usize,
+                    st.island_of[(p / 3) as usize] as usize,
+                );
+                let (x, y) = (st.len(a), st.len(b));
+                (a != b && (x, h) < (y, p)).then_some((x, y, h))
+            })
+            .collect();
+        pairs.sort_unstable();
+        let before = stats.merged;
+        for &(_, _, h) in &pairs {
+            st.try_move(h, None, &mut stats);
+        }
+        if stats.merged == before {
+            break;
+        }
+    }
+    for _ in 0..options.dissolve_rounds {
+        if options.dissolve_faces == 0 {
+            break;
+        }
+        let mut order: Vec<(usize, usize)> = (0..st.isl.len())
+            .filter(|&i| st.len(i) > 0 && st.len(i) <= options.dissolve_faces)
+            .map(|i| (st.len(i), i))
+            .collect();
+        order.sort_unstable();
+        for (_, i) in order {
+            if st.isl[i].is_some() {
+                st.dissolve(i, &mut stats);
+            }
+        }
+    }
+    // Back into the net.
+    let mut out_tabs: Vec<Tab> = Vec::new();
+    net.islands = st
+        .isl
+        .into_iter()
+        .flatten()
+        .map(|w| {
+            for &s in &w.tabs {
+                let (polygon, height) = st.tab[s as usize].unwrap();
+                out_tabs.push(Tab {
+                    side: s,
+                    polygon,
+                    height,
+                });
+            }
+            Island {
+                faces: w.faces,
+                corners: w.corners,
+                cluster: w.cluster,
+            }
+        })
+        .collect();
+    net.fold = st.fold;
+    net.closed = st.closed;
+    net.reindex();
+    out_tabs.sort_by_key(|t| t.side);
+    (out_tabs, stats)
+}
