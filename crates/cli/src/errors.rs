@@ -26,6 +26,7 @@ pub fn exit_code(err: &anyhow::Error) -> i32 {
         c.is::<BadInput>()
             || c.is::<meshio::ReadError>()
             || c.is::<mesh::MeshError>()
+            || c.is::<label::LabelError>()
             || c.is::<rankings::RankingsError>()
             || c.is::<saliency::SaliencyError>()
             || c.is::<saliency::ModelError>()

@@ -8,6 +8,8 @@ mod errors;
 mod fsutil;
 mod input;
 mod model_arg;
+mod pathutil;
+mod rankings_input;
 mod saliency_file;
 mod ui;
 
@@ -31,18 +33,25 @@ enum Command {
     Info(commands::info::Args),
     /// Weld, drop degenerate and duplicate faces, orient consistently and outward; write OUT.
     Repair(commands::repair::Args),
+    /// Label pairs of vertices in the browser (the direct-selection tool); writes rankings.
+    Label(commands::label::Args),
+    /// Crowd rankings through Mechanical Turk: `hits make` and `hits ingest`.
+    Hits(commands::hits::Args),
     /// Papercraft nets (paper 7.1): simplify, cluster saliency onto paper stocks, unfold, and
-    /// write one SVG per page per stock plus report.json into DIR.
+    /// write one SVG per page per stock plus report.json and report.html into DIR.
     Papercraft(commands::papercraft::Args),
     /// Learn a saliency model from pairwise comparisons (a rankings file); write the model and
     /// its loss curve.
     Train(commands::train::Args),
+    /// How good a model is (paper section 6): pairwise error per family, k-fold
+    /// cross-validation of the deep ranking against RankSVM (Table 1), or NDCG.
+    Eval(commands::eval::Args),
     /// Per-vertex saliency and confidence of a mesh with a model; CSV, PLY or JSON.
     Saliency(commands::saliency::Args),
     /// Each view's depth image and per-pixel saliency as PNG (paper figure 10).
     Views(commands::views::Args),
     /// Multi-material print from per-vertex saliency: softer material where the hand grasps;
-    /// writes a 3MF, one STL per part and report.json into DIR.
+    /// writes a 3MF, one STL per part, report.json and report.html into DIR.
     Print(commands::print::Args),
     /// Draw the saliency map or a rendering suggestion (heat, clusters, wear, grip) to PNG, or
     /// export it as PLY with vertex colours or binary glTF with a material per cluster.
@@ -61,8 +70,11 @@ fn main() {
     let result = match cli.command {
         Command::Info(a) => commands::info::run(a, &ui),
         Command::Repair(a) => commands::repair::run(a, &ui),
+        Command::Label(a) => commands::label::run(a, &ui),
+        Command::Hits(a) => commands::hits::run(a, &ui),
         Command::Papercraft(a) => commands::papercraft::run(a, &ui),
         Command::Train(a) => commands::train::run(a, &ui),
+        Command::Eval(a) => commands::eval::run(a, &ui),
         Command::Saliency(a) => commands::saliency::run(a, &ui),
         Command::Views(a) => commands::views::run(a, &ui),
         Command::Print(a) => commands::print::run(a, &ui),

@@ -5,6 +5,7 @@
 //!
 //! | stage | module | paper |
 //! |---|---|---|
+//! | resting pose: base down, yaw from the footprint (not in the paper) | [`pose`] | |
 //! | viewpoints, scale modes, framing | [`views`] | 4.1 |
 //! | depth images (the `raster` crate), parallel over views | [`depth`] | 4.1 |
 //! | which views see each vertex, occlusion fallback | [`visibility`] | 4.1, 4.3 |
@@ -32,6 +33,7 @@ pub mod model;
 pub mod network;
 pub mod patches;
 pub mod plot;
+pub mod pose;
 pub mod rank;
 pub mod real;
 pub mod synthetic;
@@ -134,6 +136,7 @@ pub fn pack_model(
         patch_pairs_per_pass: trained.patch_pairs_per_pass,
         optimizer: options.optimizer,
         learning_rate: options.learning_rate,
+        final_lr_fraction: options.final_lr_fraction,
         batch: options.batch,
         c: options.loss.c,
         margin: options.loss.margin,

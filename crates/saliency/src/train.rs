@@ -95,6 +95,12 @@ pub struct TrainOptions {
     pub loss: LossOptions,
     pub optimizer: Optimizer,
     pub learning_rate: f32,
+    /// The learning rate falls along a half cosine from `learning_rate` on the first pass to
+    /// this fraction of it on the last (default 1: constant, as the paper; not in the paper).
+    pub final_lr_fraction: f32,
+    /// Keep a copy of the network every this many passes (0, the default: none), for showing
+    /// how the saliency map develops over training (paper figure 9).
+    pub snapshot_every: u32,
     /// Passes over all comparisons (default 100: "at least 100 times", section 5).
     pub passes: u32,
     /// Patch pairs per batch (default 150; the paper uses 100 to 200).
@@ -103,8 +109,10 @@ pub struct TrainOptions {
     /// view combinations; all of them when there are fewer.
     pub view_pairs: u32,
     /// Randomly turned copies of the view set rendered per mesh besides the standard one
-    /// (default 2; not in the paper). Each adds patches of the mesh in another pose, so the
-    /// network cannot learn the pose instead of the shape: trained on upright meshes, the
+    /// (default 2; not in the paper): turned about the mesh's up when the views find up
+    /// ([`crate::pose::PoseMode::AutoUp`], the default), so the network does not depend on the
+    /// yaw, or turned at random altogether (`AsIs`), so it cannot learn the pose instead of the
+    /// shape: trained on upright meshes, the
     /// synthetic handle task's error on meshes in random poses falls from 16.6% with 0 to 2.1%
     /// with 2 (`examples/rotation_augmentation.rs`). Training time per pass does not change
     /// (`view_pairs` are drawn from all view sets); rendering and pool memory grow with it.
@@ -122,6 +130,8 @@ impl Default for TrainOptions {
             loss: LossOptions::default(),
             optimizer: Optimizer::Paper,
             learning_rate: Optimizer::Paper.default_learning_rate(),
+            final_lr_fraction: 1.0,
+            snapshot_every: 0,
             passes: 100,
             batch: 150,
             view_pairs: 8,
@@ -153,6 +163,12 @@ impl TrainOptions {
                 self.patch.side(),
                 self.patch.inputs()
             ));
+        }
+        if !(self.final_lr_fraction > 0.0 && self.final_lr_fraction <= 1.0) {
+            return Err(SaliencyError::Options(format!(
+                "final learning-rate fraction {}: give a number in (0, 1]",
+                self.final_lr_fraction
+            )));
         }
         if !(self.learning_rate > 0.0 && self.learning_rate.is_finite()) {
             return bad(format!(
@@ -299,9 +315,18 @@ fn mesh_patches(
     let mut rng = ChaCha8Rng::seed_from_u64(
         options.seed ^ 0x005E_ED0F_F1E5 ^ mesh_index.wrapping_mul(0x9E37_79B9_7F4A_7C15),
     );
-    let mut rotations = vec![Quat::IDENTITY];
+    // The standard view set sees the mesh with its up as screen up; each augmented set turns
+    // it about up by a random angle (AutoUp), or at random altogether (AsIs, where there is no
+    // up to keep).
+    let (_, base) = crate::views::up_rotation(mesh, &options.views, None);
+    let mut rotations = vec![base];
     for _ in 0..options.rotations {
-        rotations.push(random_rotation(&mut rng));
+        rotations.push(match options.views.pose {
+            crate::pose::PoseMode::AutoUp => {
+                base * Quat::from_rotation_z(rng.random::<f32>() * std::f32::consts::TAU)
+            }
+            crate::pose::PoseMode::AsIs => random_rotation(&mut rng),
+        });
     }
     // Per vertex, its patches from every view set, in view-set order.
     let mut per_vertex: Vec<Vec<f32>> = vec![Vec::new(); vertices.len()];
@@ -410,6 +435,8 @@ pub struct Trained {
     pub patch_pairs_per_pass: usize,
     /// Comparisons used (those whose vertices have patches).
     pub comparisons_used: usize,
+    /// The network after every `snapshot_every` passes, with the pass number (1-based).
+    pub snapshots: Vec<(u32, Network<f32>)>,
     pub inequalities: usize,
     pub equalities: usize,
 }
@@ -466,8 +493,17 @@ pub fn train(
     let mut error_per_pass = Vec::with_capacity(options.passes as usize);
     let mut per_pass = 0;
     let mut grad = net.zeros_like();
+    let mut snapshots = Vec::new();
     progress.start("train", options.passes as u64);
     for pass in 0..options.passes {
+        let t = if options.passes > 1 {
+            pass as f32 / (options.passes - 1) as f32
+        } else {
+            0.0
+        };
+        let f = options.final_lr_fraction;
+        let lr = options.learning_rate
+            * (f + (1.0 - f) * 0.5 * (1.0 + (std::f32::consts::PI * t).cos()));
         let mut pairs = sample_pairs(pool, &used, options.view_pairs, &mut rng);
         pairs.shuffle(&mut rng);
         per_pass = pairs.len();
@@ -543,7 +579,7 @@ pub fn train(
             loss_sum += batch_loss;
             batches += 1;
             stats.add(&s);
-            opt.step(&mut net, &grad, options.learning_rate);
+            opt.step(&mut net, &grad, lr);
         }
         let loss = loss_sum / batches.max(1) as f64;
         let err = if stats.inequalities > 0 {
@@ -553,6 +589,9 @@ pub fn train(
         };
         loss_per_pass.push(loss);
         error_per_pass.push(err);
+        if options.snapshot_every > 0 && (pass + 1) % options.snapshot_every == 0 {
+            snapshots.push((pass + 1, net.clone()));
+        }
         progress.message(&format!("loss {loss:.4} error {:.1}%", 100.0 * err));
         progress.advance(1);
     }
@@ -565,6 +604,7 @@ pub fn train(
         error_per_pass,
         patch_pairs_per_pass: per_pass,
         comparisons_used: used.len(),
+        snapshots,
         inequalities,
         equalities,
     })

@@ -1,5 +1,8 @@
 pub mod crowd;
+pub mod eval;
+pub mod hits;
 pub mod info;
+pub mod label;
 pub mod papercraft;
 pub mod print;
 pub mod render;
