@@ -115,7 +115,6 @@ type MoveKey = (u32, u32, u32, u32);
 struct State<'a> {
     gluing: &'a Gluing,
     o: &'a MergeOptions,
-    cell: f64,
     isl: Vec<Option<Isl>>,
     island_of: Vec<u32>,
     slot: Vec<u32>,
@@ -350,7 +349,13 @@ impl State<'_> {
     /// its partner; the part is the whole island of `e` when `cut` is None, else the branch
     /// beyond fold side `cut` (whose face is in the branch). Commits and returns true when every
     /// check passes.
-    fn try_move(&mut self, e: u32, cut: Option<(u32, &[u32])>, stats: &mut MergeStats) -> bool {
+    fn try_move(
+        &mut self,
+        e: u32,
+        cut: Option<(u32, &[u32])>,
+        faces_checked: bool,
+        stats: &mut MergeStats,
+    ) -> bool {
         let pe = self.gluing.partner[e as usize];
         let from = self.island_of[(e / 3) as usize] as usize;
         let to = self.island_of[(pe / 3) as usize] as usize;
@@ -393,7 +398,7 @@ impl State<'_> {
             inv: r.inverse(),
         };
         let before = (stats.refused_faces, stats.refused_tabs);
-        let ok = self.check_and_commit(&m, e, pe, cut, part, stats);
+        let ok = self.check_and_commit(&m, e, pe, cut, part, faces_checked, stats);
         for &f in part {
             self.in_part[f as usize] = false;
         }
@@ -440,21 +445,14 @@ impl State<'_> {
         pe: u32,
         cut: Option<u32>,
         part: &[u32],
+        faces_checked: bool,
         stats: &mut MergeStats,
     ) -> bool {
         let (from, to, r) = (m.from, m.to, m.r);
         let eps = self.o.eps_mm;
-        // Faces.
         let corners_of = |st: &Self, f: u32| {
             st.isl[from].as_ref().unwrap().corners[st.slot[f as usize] as usize]
         };
-        for &f in part {
-            let t = moved(&r, &corners_of(self, f));
-            if self.hits_face(Sel::All(to), &t) {
-                stats.refused_faces += 1;
-                return false;
-            }
-        }
 
         // Edges between the part and the target: closed seams; edges between the part and the
         // rest: new cuts (the cut fold, and closed seams that reopen).
@@ -500,6 +498,16 @@ impl State<'_> {
                         stats.refused_tabs += 1;
                         return false;
                     }
+                }
+            }
+        }
+        // Faces (unless the caller checked them).
+        if !faces_checked {
+            for &f in part {
+                let t = moved(&r, &corners_of(self, f));
+                if self.hits_face(Sel::All(to), &t) {
+                    stats.refused_faces += 1;
+                    return false;
                 }
             }
         }
@@ -729,59 +737,66 @@ impl State<'_> {
                 w.tabs.retain(|&x| x != s);
             }
         }
-        // Faces and tabs of the part into the target.
-        let old = self.isl[from].take().unwrap();
-        let mut rest = Isl {
-            faces: Vec::new(),
-            corners: Vec::new(),
-            face_grid: Grid::new(self.cell),
-            tabs: Vec::new(),
-            tab_grid: Grid::new(self.cell),
-            lo: rest_lo,
-            hi: rest_hi,
-            hull: None,
-            cluster: old.cluster,
-        };
+        // Faces and tabs of the part into the target (out of the rest, the last face of the rest
+        // taking each freed slot).
+        let mut wf = self.isl[from].take().unwrap();
         {
             let wt = self.isl[to].as_mut().unwrap();
-            for (&face, t) in old.faces.iter().zip(&old.corners) {
-                let (dst, t) = if m.whole || self.in_part[face as usize] {
-                    (&mut *wt, moved(&r, t))
-                } else {
-                    (&mut rest, *t)
-                };
-                let id = dst.faces.len() as u32;
+            let moving: Vec<u32> = if m.whole { wf.faces.clone() } else { part.to_vec() };
+            for &face in &moving {
+                let k = self.slot[face as usize] as usize;
+                let t = wf.corners[k];
+                if !m.whole {
+                    let (lo, hi) = bounds(&t);
+                    wf.face_grid.remove(lo, hi, k as u32);
+                    let last = wf.faces.len() - 1;
+                    if k != last {
+                        let lf = wf.faces[last];
+                        let (llo, lhi) = bounds(&wf.corners[last]);
+                        wf.face_grid.remove(llo, lhi, last as u32);
+                        wf.face_grid.insert(llo, lhi, k as u32);
+                        self.slot[lf as usize] = k as u32;
+                    }
+                    wf.faces.swap_remove(k);
+                    wf.corners.swap_remove(k);
+                }
+                let t = moved(&r, &t);
+                let id = wt.faces.len() as u32;
                 let (lo, hi) = bounds(&t);
-                dst.face_grid.insert(lo, hi, id);
-                self.island_of[face as usize] = if m.whole || self.in_part[face as usize] {
-                    to as u32
-                } else {
-                    from as u32
-                };
+                wt.face_grid.insert(lo, hi, id);
+                self.island_of[face as usize] = to as u32;
                 self.slot[face as usize] = id;
-                dst.faces.push(face);
-                dst.corners.push(t);
+                wt.faces.push(face);
+                wt.corners.push(t);
             }
-            for &s in &old.tabs {
+            let tabs = std::mem::take(&mut wf.tabs);
+            for s in tabs {
                 let Some((poly, hgt)) = self.tab[s as usize] else {
                     continue;
                 };
-                let (dst, poly) = if m.whole || self.in_part[(s / 3) as usize] {
-                    (&mut *wt, moved(&r, &poly))
+                if m.whole || self.in_part[(s / 3) as usize] {
+                    if !m.whole {
+                        let (lo, hi) = bounds(&poly);
+                        wf.tab_grid.remove(lo, hi, s);
+                    }
+                    let poly = moved(&r, &poly);
+                    let (lo, hi) = bounds(&poly);
+                    wt.tab_grid.insert(lo, hi, s);
+                    wt.tabs.push(s);
+                    self.tab[s as usize] = Some((poly, hgt));
                 } else {
-                    (&mut rest, poly)
-                };
-                let (lo, hi) = bounds(&poly);
-                dst.tab_grid.insert(lo, hi, s);
-                dst.tabs.push(s);
-                self.tab[s as usize] = Some((poly, hgt));
+                    wf.tabs.push(s);
+                }
             }
             wt.lo = j_lo;
             wt.hi = j_hi;
             wt.hull = j_hull;
         }
         if !m.whole {
-            self.isl[from] = Some(rest);
+            wf.lo = rest_lo;
+            wf.hi = rest_hi;
+            wf.hull = None;
+            self.isl[from] = Some(wf);
             self.shrunk[from] += 1;
         }
         for (loc, s, poly, height) in placed {
@@ -978,12 +993,12 @@ impl State<'_> {
                     }
                 }
                 if !branch {
-                    if self.try_move(e, None, stats) {
+                    if self.try_move(e, None, true, stats) {
                         return true;
                     }
                     continue;
                 }
-                if self.try_move(e, Some((g, &part)), stats) {
+                if self.try_move(e, Some((g, &part)), true, stats) {
                     moved = Some(size);
                 }
             }
@@ -1064,7 +1079,6 @@ pub fn merge_islands(
     let mut st = State {
         gluing,
         o: options,
-        cell,
         isl,
         island_of: net.face_island.clone(),
         slot: net.face_slot.clone(),
@@ -1098,7 +1112,7 @@ pub fn merge_islands(
         pairs.sort_unstable();
         let before = stats.merged;
         for &(_, _, h) in &pairs {
-            st.try_move(h, None, &mut stats);
+            st.try_move(h, None, false, &mut stats);
         }
         if stats.merged == before {
             break;
