@@ -845,9 +845,7 @@ impl State<'_> {
         let from = self.island_of[(e / 3) as usize] as usize;
         let to = self.island_of[(pe / 3) as usize] as usize;
         let to_len = self.len(to);
-        let stale = cache
-            .get(&e)
-            .is_none_or(|b| !(b.to == to && b.shrunk == self.shrunk[to]));
+        let stale = cache.get(&e).is_none_or(|b| !self.cache_valid(e, b));
         if stale {
             let (p0, p1) = self.side_of(pe);
             let (q0, q1) = self.side_of(e);
@@ -858,6 +856,7 @@ impl State<'_> {
                     shrunk: self.shrunk[to],
                     r: join_motion(p0, p1, q0, q1),
                     state: Default::default(),
+                    hits: Vec::new(),
                 },
             );
         }
@@ -885,12 +884,24 @@ impl State<'_> {
             })
         };
         b.state.insert(f, (hit, to_len));
+        if hit {
+            b.hits.push(f);
+        }
         hit
+    }
+
+    /// Whether what `b` knows about moving faces along `e` still holds: the target is the same
+    /// island and has not lost faces since.
+    fn cache_valid(&self, e: u32, b: &Blocked) -> bool {
+        let to = self.island_of[(self.gluing.partner[e as usize] / 3) as usize] as usize;
+        b.to == to && b.shrunk == self.shrunk[to]
     }
 
     /// Moves branches of island `i` onto neighbours, then the rest whole; true when it is gone.
     fn dissolve(&mut self, i: usize, stats: &mut MergeStats) -> bool {
         let mut cache: FastMap<u32, Blocked> = Default::default();
+        // Candidates found blocked: (glued side, cut fold, size) -> (target, its shrink count).
+        let mut dead: FastMap<(u32, u32, u32), (u32, u32)> = Default::default();
         let limit = self.o.branch_faces;
         loop {
             let Some(w) = self.isl[i].as_ref() else {
@@ -979,16 +990,49 @@ impl State<'_> {
                         continue;
                     }
                 }
-                let part = if branch {
-                    self.branch(g)
+                // Known answers first, before the part is gathered: the same part (a branch of
+                // `i`, which only loses faces, is the same set while it has the same size) onto
+                // the same target, unshrunk since, is blocked again; and moves `try_move`
+                // remembers as refused are refused again.
+                let to = self.island_of[(self.gluing.partner[e as usize] / 3) as usize];
+                let memo = (e, g, size as u32);
+                if dead.get(&memo) == Some(&(to, self.shrunk[to as usize])) {
+                    continue;
+                }
+                let key = (e, g, size as u32, to);
+                if self.face_fail.contains(&key)
+                    || self.tab_fail.contains(&(key, self.len(to as usize) as u32))
+                {
+                    continue;
+                }
+                let bfs;
+                let part: &[u32] = if branch {
+                    bfs = self.branch(g);
+                    &bfs
                 } else {
-                    faces.clone()
+                    &faces
                 };
                 if moved.is_some() && (part.len() != size || !part.contains(&(e / 3))) {
                     continue;
                 }
-                for &f in &part {
+                // A face already known to overlap the target along `e` blocks every part
+                // holding it.
+                if let Some(b) = cache.get(&e)
+                    && self.cache_valid(e, b)
+                    && b.hits.iter().any(|&h| {
+                        if branch {
+                            part.contains(&h)
+                        } else {
+                            self.island_of[h as usize] as usize == i
+                        }
+                    })
+                {
+                    dead.insert(memo, (to, self.shrunk[to as usize]));
+                    continue;
+                }
+                for &f in part {
                     if self.blocked(e, f, &mut cache) {
+                        dead.insert(memo, (to, self.shrunk[to as usize]));
                         continue 'cands;
                     }
                 }
@@ -998,7 +1042,7 @@ impl State<'_> {
                     }
                     continue;
                 }
-                if self.try_move(e, Some((g, &part)), true, stats) {
+                if self.try_move(e, Some((g, part)), true, stats) {
                     moved = Some(size);
                 }
             }
@@ -1016,6 +1060,8 @@ struct Blocked {
     r: Rigid,
     /// By face: whether it overlaps, and how many faces of `to` it was checked against.
     state: FastMap<u32, (bool, usize)>,
+    /// The faces found to overlap, in the order found.
+    hits: Vec<u32>,
 }
 
 /// Joins islands of `net` while the net keeps every law (see the module docs). `tabs` are the

@@ -100,17 +100,16 @@ pub fn trapezoid(a: DVec2, b: DVec2, h: f64, alpha_deg: f64, beta_deg: f64) -> O
 /// 30 degrees and a lean along the free angle `free_a` / `free_b` (degrees) outside the island at
 /// each end. Each comes with its height.
 pub fn shapes(a: DVec2, b: DVec2, options: &TabOptions, free_a: f64, free_b: f64) -> Shapes {
-    let mut out = Shapes {
-        list: [([DVec2::ZERO; 4], 0.0); MAX_SHAPES],
-        len: 0,
-    };
     let l = (b - a).length();
     if l <= 0.0 {
-        return out;
+        return Shapes { list: Vec::new() };
     }
     let full = options.height_mm.min(0.5 * l);
     let (aa, na) = end_angles(free_a);
     let (ab, nb) = end_angles(free_b);
+    let mut out = Shapes {
+        list: Vec::with_capacity(HEIGHTS.len() * na * nb),
+    };
     let cot = |d: f64| 1.0 / d.to_radians().tan();
     let (ca, cb) = (aa.map(cot), ab.map(cot));
     let u = (b - a) / l;
@@ -125,26 +124,24 @@ pub fn shapes(a: DVec2, b: DVec2, options: &TabOptions, free_a: f64, free_b: f64
                 if l - h * (x + y) < 0.1 * l {
                     continue;
                 }
-                out.list[out.len] = ([a, b, b + h * n - h * y * u, a + h * n + h * x * u], h);
-                out.len += 1;
+                out.list
+                    .push(([a, b, b + h * n - h * y * u, a + h * n + h * x * u], h));
             }
         }
     }
     out
 }
 
-const MAX_SHAPES: usize = HEIGHTS.len() * 16;
-
-/// The tab shapes of [`shapes`], best first.
+/// The tab shapes of [`shapes`], best first (a short list on the heap: a fixed array of every
+/// possible shape cost more to clear and move than the allocation).
 pub struct Shapes {
-    list: [([DVec2; 4], f64); MAX_SHAPES],
-    len: usize,
+    list: Vec<([DVec2; 4], f64)>,
 }
 
 impl std::ops::Deref for Shapes {
     type Target = [([DVec2; 4], f64)];
     fn deref(&self) -> &Self::Target {
-        &self.list[..self.len]
+        &self.list
     }
 }
 
