@@ -1,16 +1,24 @@
 #!/usr/bin/env python3
 """tactile papercraft against Blender's paper-model add-on on the same meshes (make bench-peers).
 
-For each mesh and face count: tactile simplifies the mesh (no saliency: one stock, as Blender has
-none), the simplified mesh is scaled to 100 mm on its longest side, and both tools unfold that
-same OBJ at real size on A4 with 10 mm margins and 5 mm tabs. Reported per run: time (tactile:
-the whole command, best of 3, process start-up and file writing included; Blender: its export
-operator alone, start-up and import excluded), islands, pages, and overlapping piece pairs, found
-by one check for both tools (this file's polygon clipping: pieces on the same page whose
+For each mesh and face count: tactile simplifies the mesh, the simplified mesh is scaled to 100 mm
+on its longest side, and both tools unfold that same OBJ at real size on A4 with 10 mm margins and
+5 mm tabs, on one paper stock (Blender has no saliency; tactile gets `--clusters 1`).
+
+Times, both best of several runs:
+- tactile s: the net and its SVG pages in memory, in process (`cargo bench -p papersvg --bench
+  peers`), the same work as Blender's export operator; mesh reading left out on both sides;
+- tactile command s: the whole `tactile papercraft` command, for reference: process start-up,
+  reading, the no-op simplification, report.html with its pictures, and every file written;
+- Blender s: its export operator alone, start-up and import excluded (bench/blender_paper_model.py).
+The speed-up is Blender s / tactile s. Also reported: islands, pages, and overlapping piece pairs,
+found by one check for both tools (this file's polygon clipping: pieces on the same page whose
 intersection is larger than 1e-4 mm²; Blender's tabs are checked as drawn, tactile's likewise).
 
 Usage: bench/papercraft_peers.py [--tactile target/release/tactile] [--meshes DIR]
-       [--faces 1000,5000] [--out bench/results] [mesh names ...]
+       [--faces 1000,5000] [--out bench/results] [--reuse-blender OLD.json] [mesh names ...]
+(--reuse-blender takes Blender's columns from an earlier results file for the same mesh and
+face count instead of running Blender again.)
 """
 import argparse, json, os, shutil, subprocess, sys, tempfile, time
 
@@ -89,6 +97,10 @@ def faces_of(obj):
     return sum(1 for l in open(obj) if l.startswith("f "))
 
 
+def vertices_of(obj):
+    return sum(1 for l in open(obj) if l.startswith("v "))
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--tactile", default="target/release/tactile")
@@ -98,9 +110,18 @@ def main():
     ap.add_argument("--size-mm", type=float, default=100.0,
                     help="longest side of the model on paper (Blender's page limit counts the whole page, "
                          "not the printable area, so islands near page size make it fail)")
+    ap.add_argument("--cargo", default="cargo")
+    ap.add_argument("--reps", type=int, default=10, help="runs per timing (the best is kept)")
+    ap.add_argument("--reuse-blender", default=None,
+                    help="take Blender's columns from this earlier papercraft-peers.json")
     ap.add_argument("names", nargs="*", default=DEFAULT_MESHES)
     a = ap.parse_args()
     blender = shutil.which("blender")
+    reused = {}
+    if a.reuse_blender:
+        for r in json.load(open(a.reuse_blender)):
+            if "blender_s" in r:
+                reused[(r["mesh"], r["faces"])] = {k: r[k] for k in r if k.startswith("blender_")}
     os.makedirs(a.out, exist_ok=True)
     work = tempfile.mkdtemp(prefix="tactile-peers-")
     rows = []
@@ -112,7 +133,9 @@ def main():
         for n in map(int, a.faces.split(",")):
             tag = f"{os.path.splitext(name)[0]}-{n}"
             d = os.path.join(work, tag)
-            r = subprocess.run([a.tactile, "-q", "papercraft", src, "--faces", str(n), "--height-mm", str(a.size_mm), "-o", d + "-s"],
+            # Simplification only (the saliency model's values are not used: one stock).
+            r = subprocess.run([a.tactile, "-q", "papercraft", src, "--faces", str(n), "--height-mm", str(a.size_mm),
+                                "--model", "touch", "--clusters", "1", "-o", d + "-s"],
                                capture_output=True, text=True)
             if r.returncode != 0:
                 print(f"note: {name} at {n} faces: {r.stderr.strip()}")
@@ -120,8 +143,11 @@ def main():
             obj = d + ".obj"
             scale_obj(os.path.join(d + "-s", "simplified.obj"), obj, a.size_mm)
             faces = faces_of(obj)
+            flat = d + "-flat.csv"
+            with open(flat, "w") as f:
+                f.write("saliency\n" + "0.5\n" * vertices_of(obj))
             cmd = [a.tactile, "-q", "papercraft", obj, "--units", "mm", "--faces", str(faces),
-                   "--net-json", "-o", d + "-t"]
+                   "--saliency", flat, "--clusters", "1", "--net-json", "-o", d + "-t"]
             best = None
             for _ in range(3):
                 t0 = time.perf_counter()
@@ -130,9 +156,18 @@ def main():
                 best = dt if best is None else min(best, dt)
             rep = json.load(open(os.path.join(d + "-t", "report.json")))["papercraft"]
             net = json.load(open(os.path.join(d + "-t", "net.json")))
-            row = {"mesh": name, "faces": faces, "tactile_s": best, "tactile_islands": rep["islands"],
-                   "tactile_pages": rep["pages"], "tactile_overlaps": overlaps(net)}
-            if blender:
+            b = subprocess.run([a.cargo, "bench", "-q", "--locked", "-p", "papersvg", "--bench", "peers", "--",
+                                "--reps", str(a.reps), obj], capture_output=True, text=True, check=True)
+            inproc = json.loads(b.stdout.strip().splitlines()[-1])
+            if (inproc["islands"], inproc["pages"]) != (rep["islands"], rep["pages"]):
+                sys.exit(f"{name} at {n}: the bench made {inproc['islands']} islands on {inproc['pages']} pages, "
+                         f"the command {rep['islands']} on {rep['pages']}: not the same net")
+            row = {"mesh": name, "faces": faces, "tactile_s": inproc["seconds"], "tactile_command_s": best,
+                   "tactile_islands": rep["islands"], "tactile_pages": rep["pages"], "tactile_overlaps": overlaps(net)}
+            if (name, faces) in reused:
+                row.update(reused[(name, faces)])
+                row["speedup"] = row["blender_s"] / row["tactile_s"]
+            elif blender:
                 stats = d + "-blender.json"
                 b = subprocess.run([blender, "-b", "--factory-startup", "--python",
                                     "bench/blender_paper_model.py", "--", obj, d + "-blender.svg", stats],
@@ -141,7 +176,7 @@ def main():
                     s = json.load(open(stats))
                     row.update({"blender_s": s["seconds"], "blender_islands": s["islands"],
                                 "blender_pages": s["pages"], "blender_overlaps": overlaps(s["pieces"])})
-                    row["speedup"] = s["seconds"] / best
+                    row["speedup"] = s["seconds"] / row["tactile_s"]
                 else:
                     err = [l for l in (b.stdout + b.stderr).splitlines() if "Error" in l]
                     row["blender_error"] = err[-1] if err else "exit %d" % b.returncode
@@ -152,11 +187,11 @@ def main():
     with open(os.path.join(a.out, "papercraft-peers.json"), "w") as f:
         json.dump(rows, f, indent=1)
     with open(os.path.join(a.out, "papercraft-peers.md"), "w") as f:
-        f.write("| mesh | faces | tactile s | Blender s | speed-up | islands (tactile / Blender) | pages | overlaps |\n")
-        f.write("|---|---|---|---|---|---|---|---|\n")
+        f.write("| mesh | faces | tactile s (net + SVG) | tactile command s | Blender s (operator) | speed-up | islands (tactile / Blender) | pages | overlaps |\n")
+        f.write("|---|---|---|---|---|---|---|---|---|\n")
         for r in rows:
-            f.write("| {mesh} | {faces} | {t:.3f} | {b} | {sp} | {ti} / {bi} | {tp} / {bp} | {to} / {bo} |\n".format(
-                mesh=r["mesh"], faces=r["faces"], t=r["tactile_s"],
+            f.write("| {mesh} | {faces} | {t:.4f} | {c:.3f} | {b} | {sp} | {ti} / {bi} | {tp} / {bp} | {to} / {bo} |\n".format(
+                mesh=r["mesh"], faces=r["faces"], t=r["tactile_s"], c=r["tactile_command_s"],
                 b=f'{r["blender_s"]:.2f}' if "blender_s" in r else "-",
                 sp=f'{r["speedup"]:.0f}x' if "speedup" in r else "-",
                 ti=r["tactile_islands"], bi=r.get("blender_islands", "-"),
