@@ -742,7 +742,11 @@ impl State<'_> {
         let mut wf = self.isl[from].take().unwrap();
         {
             let wt = self.isl[to].as_mut().unwrap();
-            let moving: Vec<u32> = if m.whole { wf.faces.clone() } else { part.to_vec() };
+            let moving: Vec<u32> = if m.whole {
+                wf.faces.clone()
+            } else {
+                part.to_vec()
+            };
             for &face in &moving {
                 let k = self.slot[face as usize] as usize;
                 let t = wf.corners[k];
