@@ -34,9 +34,45 @@ impl Default for SvgOptions {
 }
 
 fn num(x: f64) -> String {
-    let s = format!("{x:.3}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" { "0".into() } else { s.into() }
+    let mut s = String::new();
+    push_num(&mut s, x);
+    s
+}
+
+/// Appends `x` to three decimals, trailing zeros and a bare `-0` dropped: the text of
+/// `format!("{x:.3}")` trimmed, without the formatting machinery (number text is most of the
+/// writer's time). Values whose thousandths sit within 1e-6 of a tie, or that are huge or not
+/// finite, go through `format!` so the rounding is always the exact one.
+fn push_num(d: &mut String, x: f64) {
+    let y = x * 1000.0;
+    let frac = (y - y.trunc()).abs();
+    if !(y.abs() < 1e15) || (frac - 0.5).abs() < 1e-6 {
+        let s = format!("{x:.3}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        d.push_str(if s == "-0" { "0" } else { s });
+        return;
+    }
+    let k = y.round() as i64;
+    if k == 0 {
+        d.push('0');
+        return;
+    }
+    if k < 0 {
+        d.push('-');
+    }
+    let k = k.unsigned_abs();
+    let (int, mut fr) = (k / 1000, k % 1000);
+    use std::fmt::Write;
+    let _ = write!(d, "{int}");
+    if fr != 0 {
+        d.push('.');
+        let mut digits = 3;
+        while fr % 10 == 0 {
+            fr /= 10;
+            digits -= 1;
+        }
+        let _ = write!(d, "{fr:0digits$}");
+    }
 }
 
 fn path_data(lines: &[&Polyline]) -> String {
@@ -47,9 +83,9 @@ fn path_data(lines: &[&Polyline]) -> String {
                 d.push(' ');
             }
             d.push(if i == 0 { 'M' } else { 'L' });
-            d.push_str(&num(p[0]));
+            push_num(&mut d, p[0]);
             d.push(',');
-            d.push_str(&num(p[1]));
+            push_num(&mut d, p[1]);
         }
         if l.closed {
             d.push_str(" Z");
@@ -222,6 +258,24 @@ pub fn page_file_names(drawing: &Drawing) -> Vec<String> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn numbers_read_as_format_writes_them() {
+        let mut x = -1234.5678f64;
+        while x < 1234.5678 {
+            let want = format!("{x:.3}");
+            let want = want.trim_end_matches('0').trim_end_matches('.');
+            let want = if want == "-0" { "0" } else { want };
+            assert_eq!(super::num(x), want, "{x}");
+            x += 0.007_313;
+        }
+        for x in [0.0, -0.0, 0.0005, -0.0005, 0.0015, 2.5, 1e-9, -1e-9, 1e20, f64::NAN] {
+            let want = format!("{x:.3}");
+            let want = want.trim_end_matches('0').trim_end_matches('.');
+            let want = if want == "-0" { "0" } else { want };
+            assert_eq!(super::num(x), want, "{x}");
+        }
+    }
+
     use super::*;
     use unfold::drawing::{Page, Polyline, Text};
 
