@@ -46,7 +46,7 @@ fn num(x: f64) -> String {
 fn push_num(d: &mut String, x: f64) {
     let y = x * 1000.0;
     let frac = (y - y.trunc()).abs();
-    if !(y.abs() < 1e15) || (frac - 0.5).abs() < 1e-6 {
+    if !y.is_finite() || y.abs() >= 1e15 || (frac - 0.5).abs() < 1e-6 {
         let s = format!("{x:.3}");
         let s = s.trim_end_matches('0').trim_end_matches('.');
         d.push_str(if s == "-0" { "0" } else { s });
@@ -268,7 +268,18 @@ mod tests {
             assert_eq!(super::num(x), want, "{x}");
             x += 0.007_313;
         }
-        for x in [0.0, -0.0, 0.0005, -0.0005, 0.0015, 2.5, 1e-9, -1e-9, 1e20, f64::NAN] {
+        for x in [
+            0.0,
+            -0.0,
+            0.0005,
+            -0.0005,
+            0.0015,
+            2.5,
+            1e-9,
+            -1e-9,
+            1e20,
+            f64::NAN,
+        ] {
             let want = format!("{x:.3}");
             let want = want.trim_end_matches('0').trim_end_matches('.');
             let want = if want == "-0" { "0" } else { want };
