@@ -104,13 +104,13 @@ impl PatchOptions {
                 self.background
             ));
         }
-        if let Some(c) = self.context() {
-            if c.stride_px == 0 || c.stride_px > c.window_px || c.window_px > 4096 {
-                return bad(format!(
-                    "context window {} px with stride {} px: the stride must be between 1 and the window, the window at most 4096 px",
-                    c.window_px, c.stride_px
-                ));
-            }
+        if let Some(c) = self.context()
+            && (c.stride_px == 0 || c.stride_px > c.window_px || c.window_px > 4096)
+        {
+            return bad(format!(
+                "context window {} px with stride {} px: the stride must be between 1 and the window, the window at most 4096 px",
+                c.window_px, c.stride_px
+            ));
         }
         Ok(())
     }

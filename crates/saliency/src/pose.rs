@@ -120,7 +120,8 @@ pub fn footprint_score(mesh: &Mesh, up: Up) -> f64 {
         .fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), &h| {
             (a.min(h), b.max(h))
         });
-    if !(hi > lo) {
+    // Also when the heights are NaN (no ordering).
+    if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
         return 0.0;
     }
     let cut = lo + FOOTPRINT_SLAB * (hi - lo);

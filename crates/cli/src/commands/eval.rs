@@ -23,7 +23,7 @@ use eval::splits::Split;
 use eval::table::Table;
 use saliency::InferOptions;
 use std::collections::BTreeMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum MethodArg {
@@ -134,7 +134,7 @@ fn families(loaded: &crate::rankings_input::LoadedRankings) -> Vec<String> {
 }
 
 /// Pairwise error of one model per family.
-fn run_model(rankings: &PathBuf, model_arg: &str, args: &Args, ui: &Ui) -> Result<()> {
+fn run_model(rankings: &Path, model_arg: &str, args: &Args, ui: &Ui) -> Result<()> {
     let (model, path) = load_model(model_arg)?;
     let loaded = load_rankings(rankings, args.units.units, ui)?;
     if model.modality() != loaded.resolved.modality {
@@ -207,7 +207,7 @@ fn model_table_markdown(t: &Table) -> String {
         + "\n"
 }
 
-fn run_cv(rankings: &PathBuf, folds: usize, args: &Args, ui: &Ui) -> Result<()> {
+fn run_cv(rankings: &Path, folds: usize, args: &Args, ui: &Ui) -> Result<()> {
     let loaded = load_rankings(rankings, args.units.units, ui)?;
     let fam = families(&loaded);
     let pairs = &loaded.resolved.pairs;

@@ -234,8 +234,8 @@ impl TrainSettings {
 
 pub fn run(args: Args, ui: &Ui) -> Result<()> {
     let mut options = args.settings.options()?;
-    if args.snapshots > 0 {
-        options.snapshot_every = (options.passes / args.snapshots).max(1);
+    if let Some(every) = options.passes.checked_div(args.snapshots) {
+        options.snapshot_every = every.max(1);
     }
     let loss_csv = args
         .loss_csv
