@@ -209,6 +209,10 @@ impl State<'_> {
         let eps = self.o.eps_mm;
         let w = self.isl[sel.island()].as_ref().unwrap();
         let (lo, hi) = bounds(poly);
+        // The island's box holds every face box: past it, no face box passes the test below.
+        if !boxes_overlap(lo, hi, w.lo, w.hi, eps) {
+            return false;
+        }
         w.face_grid.query(lo, hi, &mut self.cand);
         self.cand.iter().any(|&c| {
             if !match sel {
@@ -228,6 +232,10 @@ impl State<'_> {
         let eps = self.o.eps_mm;
         let w = self.isl[sel.island()].as_ref().unwrap();
         let (lo, hi) = bounds(poly);
+        // Clear of the island's box (which holds every tab), `poly` is apart from every tab.
+        if hi.x < w.lo.x || hi.y < w.lo.y || lo.x > w.hi.x || lo.y > w.hi.y {
+            return;
+        }
         w.tab_grid.query(lo, hi, &mut self.cand);
         for &s in &self.cand {
             if skip.contains(&s) || !self.takes(sel, s / 3) {
@@ -874,7 +882,10 @@ impl State<'_> {
         let wt = self.isl[to].as_ref().unwrap();
         let t = moved(&b.r, &w.corners[self.slot[f as usize] as usize]);
         let (lo, hi) = bounds(&t);
-        let hit = if checked == 0 {
+        let hit = if !boxes_overlap(lo, hi, wt.lo, wt.hi, eps) {
+            // Past the target's box (which holds every face box): no face box passes below.
+            false
+        } else if checked == 0 {
             wt.face_grid.query(lo, hi, &mut self.cand);
             self.cand.iter().any(|&c| {
                 let u = &wt.corners[c as usize];
@@ -950,23 +961,24 @@ impl State<'_> {
             }
             // Candidate moves, whole island first, then the smallest branches (up to `limit`
             // faces) containing the face of the glued side: (branch, size, e, fold side).
-            let mut cands: Vec<(bool, usize, u32, u32)> = Vec::new();
+            // Packed into one integer each (`pack`), which sorts as the tuple does, faster.
+            let mut cands: Vec<u128> = Vec::new();
             // Slots whose subtree leaves at most `limit` faces outside it.
             let big: Vec<usize> = (1..m).filter(|&k| m - size[k] <= limit).collect();
             for e in self.outer_sides(i, &faces) {
-                cands.push((false, m, e, NONE));
+                cands.push(pack(false, m, e, NONE));
                 let se = self.slot[(e / 3) as usize] as usize;
                 let te = tin[se];
                 // Subtrees holding the side's face: its own and its ancestors', while small.
                 let mut k = se;
                 while parent[k] != NONE && size[k] <= limit {
-                    cands.push((true, size[k], e, parent[k]));
+                    cands.push(pack(true, size[k], e, parent[k]));
                     k = self.slot[(self.gluing.partner[parent[k] as usize] / 3) as usize] as usize;
                 }
                 // The rest outside a large subtree that does not hold it.
                 for &k in &big {
                     if !(tin[k]..tin[k] + size[k]).contains(&te) {
-                        cands.push((
+                        cands.push(pack(
                             true,
                             m - size[k],
                             e,
@@ -979,7 +991,7 @@ impl State<'_> {
             // After a move, the other candidates of the same size are still tried (when their
             // branch is unchanged) before the candidates are made again.
             let mut moved: Option<usize> = None;
-            'cands: for &(branch, size, e, g) in &cands {
+            'cands: for (branch, size, e, g) in cands.iter().map(unpack) {
                 if moved.is_some_and(|k| size > k) {
                     break;
                 }
@@ -1055,6 +1067,22 @@ impl State<'_> {
             }
         }
     }
+}
+
+/// A dissolve candidate (branch or whole, part size, glued side, cut fold side) as one integer
+/// that orders as the tuple does (sizes are face counts, far below 2^31).
+fn pack(branch: bool, size: usize, e: u32, g: u32) -> u128 {
+    debug_assert!(size < 1 << 31);
+    ((branch as u128) << 95) | ((size as u128) << 64) | ((e as u128) << 32) | g as u128
+}
+
+fn unpack(c: &u128) -> (bool, usize, u32, u32) {
+    (
+        (c >> 95) & 1 == 1,
+        ((c >> 64) & 0x7fff_ffff) as usize,
+        (c >> 32) as u32,
+        *c as u32,
+    )
 }
 
 /// What is known about moving faces of one island onto another along one cut edge.
