@@ -310,34 +310,85 @@ impl State<'_> {
         }
     }
 
-    /// Whether a tab polygon at `loc` is clear of faces and of tabs not in `skip`.
-    fn clear(&mut self, m: &Move, loc: Loc, poly: &[DVec2; 4], skip: &[u32]) -> bool {
-        let mut hits = Vec::new();
-        match loc {
-            Loc::Joined => {
-                let back = moved(&m.inv, poly);
-                let mover = self.mover(m);
-                if self.hits_face(Sel::All(m.to), poly) || self.hits_face(mover, &back) {
-                    return false;
-                }
-                self.hit_tabs(Sel::All(m.to), poly, skip, &mut hits);
-                self.hit_tabs(mover, &back, skip, &mut hits);
-            }
-            Loc::Rest => {
-                let rest = Sel::Part(m.from, false);
-                if self.hits_face(rest, poly) {
-                    return false;
-                }
-                self.hit_tabs(rest, poly, skip, &mut hits);
-            }
-            Loc::Other(i) => {
-                if self.hits_face(Sel::All(i), poly) {
-                    return false;
-                }
-                self.hit_tabs(Sel::All(i), poly, skip, &mut hits);
+    /// The faces and tabs (not in `skip`) that any of the tab shapes `list` at `loc` could meet,
+    /// gathered once for [`State::clear_near`] (each shape gets the answer a query of its own
+    /// would give: what a shape overlaps shares a grid cell with it, so it is in the union's cells).
+    fn near(&mut self, m: &Move, loc: Loc, list: &[([DVec2; 4], f64)], skip: &[u32]) -> Near {
+        let mut near = Near::default();
+        let union = |polys: &mut dyn Iterator<Item = [DVec2; 4]>| {
+            polys.fold(
+                (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+                |(l, h), p| {
+                    let (a, b) = bounds(&p);
+                    (l.min(a), h.max(b))
+                },
+            )
+        };
+        let (lo, hi) = union(&mut list.iter().map(|x| x.0));
+        let (sel, back) = match loc {
+            Loc::Joined => (Sel::All(m.to), Some(self.mover(m))),
+            Loc::Rest => (Sel::Part(m.from, false), None),
+            Loc::Other(i) => (Sel::All(i), None),
+        };
+        self.gather(sel, lo, hi, skip, &mut near.faces, &mut near.tabs);
+        if let Some(b) = back {
+            let (blo, bhi) = union(&mut list.iter().map(|x| moved(&m.inv, &x.0)));
+            self.gather(b, blo, bhi, skip, &mut near.back_faces, &mut near.back_tabs);
+            near.back = true;
+        }
+        near
+    }
+
+    fn gather(
+        &mut self,
+        sel: Sel,
+        lo: DVec2,
+        hi: DVec2,
+        skip: &[u32],
+        faces: &mut Vec<([DVec2; 3], DVec2, DVec2)>,
+        tabs: &mut Vec<([DVec2; 4], DVec2, DVec2)>,
+    ) {
+        let w = self.isl[sel.island()].as_ref().unwrap();
+        w.face_grid.query(lo, hi, &mut self.cand);
+        for &c in &self.cand {
+            if self.takes(sel, w.faces[c as usize]) {
+                let t = w.corners[c as usize];
+                let (tlo, thi) = bounds(&t);
+                faces.push((t, tlo, thi));
             }
         }
-        hits.is_empty()
+        w.tab_grid.query(lo, hi, &mut self.cand);
+        for &t in &self.cand {
+            if skip.contains(&t) || !self.takes(sel, t / 3) {
+                continue;
+            }
+            if let Some((poly, _)) = &self.tab[t as usize] {
+                let (tlo, thi) = bounds(poly);
+                tabs.push((*poly, tlo, thi));
+            }
+        }
+    }
+
+    /// Whether a tab shape of the list `near` was gathered for is clear of faces and of tabs (not
+    /// in `skip`) at its location.
+    fn clear_near(&self, m: &Move, near: &Near, poly: &[DVec2; 4]) -> bool {
+        let eps = self.o.eps_mm;
+        type Faces = [([DVec2; 3], DVec2, DVec2)];
+        type Tabs = [([DVec2; 4], DVec2, DVec2)];
+        let apart = |p: &[DVec2; 4], faces: &Faces, tabs: &Tabs| {
+            let (lo, hi) = bounds(p);
+            !faces.iter().any(|(t, tlo, thi)| {
+                boxes_overlap(lo, hi, *tlo, *thi, eps) && convex_overlap(p, t, eps)
+            }) && !tabs.iter().any(|(t, tlo, thi)| {
+                // Boxes apart (strictly) mean polygons apart: the test below would say so.
+                !(hi.x < tlo.x || hi.y < tlo.y || lo.x > thi.x || lo.y > thi.y)
+                    && convex_overlap(p, t, eps)
+            })
+        };
+        if !apart(poly, &near.faces, &near.tabs) {
+            return false;
+        }
+        !near.back || apart(&moved(&m.inv, poly), &near.back_faces, &near.back_tabs)
     }
 
     fn free_at(&mut self, m: &Move, loc: Loc, at: DVec2, from: DVec2, cw: bool) -> f64 {
@@ -578,9 +629,11 @@ impl State<'_> {
                     let tabs = self.o.tabs;
                     sides.push((s, loc, shapes(a, b, &tabs, fa, fb)));
                 }
+                // What each side's shapes could meet, gathered on first use.
+                let mut nears: [Option<Near>; 2] = [None, None];
                 // The lowest tabs first: when none of them has room, no tab has.
                 let mut any = false;
-                'low: for (_, loc, list) in &sides {
+                'low: for (k, (_, loc, list)) in sides.iter().enumerate() {
                     let Some(low) = list.last().map(|x| x.1) else {
                         continue;
                     };
@@ -588,7 +641,10 @@ impl State<'_> {
                         if *height > low + 1e-12 {
                             break;
                         }
-                        if self.clear(m, *loc, poly, &skip) {
+                        if nears[k].is_none() {
+                            nears[k] = Some(self.near(m, *loc, list, &skip));
+                        }
+                        if self.clear_near(m, nears[k].as_ref().unwrap(), poly) {
                             any = true;
                             break 'low;
                         }
@@ -598,13 +654,16 @@ impl State<'_> {
                     stats.refused_tabs += 1;
                     return false;
                 }
-                for (s, loc, list) in &sides {
+                for (k, (s, loc, list)) in sides.iter().enumerate() {
                     let (s, loc) = (*s, *loc);
                     for &(poly, height) in list.iter() {
                         if best.as_ref().is_some_and(|x| x.3 >= height - 1e-9) {
                             break;
                         }
-                        if !self.clear(m, loc, &poly, &skip)
+                        if nears[k].is_none() {
+                            nears[k] = Some(self.near(m, loc, list, &skip));
+                        }
+                        if !self.clear_near(m, nears[k].as_ref().unwrap(), &poly)
                             || placed
                                 .iter()
                                 .any(|x| x.0 == loc && convex_overlap(&poly, &x.2, eps))
@@ -1067,6 +1126,19 @@ impl State<'_> {
             }
         }
     }
+}
+
+/// Faces and tabs near a side's tab shapes (see [`State::near`]): those tested against a shape
+/// as it is, and (for the joined island) those of the moving part, tested against the shape
+/// moved back into the part's frame.
+#[derive(Default)]
+struct Near {
+    /// Polygons with their bounds.
+    faces: Vec<([DVec2; 3], DVec2, DVec2)>,
+    tabs: Vec<([DVec2; 4], DVec2, DVec2)>,
+    back: bool,
+    back_faces: Vec<([DVec2; 3], DVec2, DVec2)>,
+    back_tabs: Vec<([DVec2; 4], DVec2, DVec2)>,
 }
 
 /// A dissolve candidate (branch or whole, part size, glued side, cut fold side) as one integer
