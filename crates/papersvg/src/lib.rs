@@ -61,17 +61,34 @@ fn push_num(d: &mut String, x: f64) {
         d.push('-');
     }
     let k = k.unsigned_abs();
-    let (int, mut fr) = (k / 1000, k % 1000);
-    use std::fmt::Write;
-    let _ = write!(d, "{int}");
+    let (mut int, fr) = (k / 1000, k % 1000);
+    // Digits by hand, as the formatter would write them.
+    let mut buf = [0u8; 20];
+    let mut at = buf.len();
+    loop {
+        at -= 1;
+        buf[at] = b'0' + (int % 10) as u8;
+        int /= 10;
+        if int == 0 {
+            break;
+        }
+    }
+    for &c in &buf[at..] {
+        d.push(c as char);
+    }
     if fr != 0 {
         d.push('.');
-        let mut digits = 3;
-        while fr % 10 == 0 {
-            fr /= 10;
-            digits -= 1;
+        let digits = [fr / 100, fr / 10 % 10, fr % 10];
+        let last = if fr % 100 == 0 {
+            1
+        } else if fr % 10 == 0 {
+            2
+        } else {
+            3
+        };
+        for &x in &digits[..last] {
+            d.push((b'0' + x as u8) as char);
         }
-        let _ = write!(d, "{fr:0digits$}");
     }
 }
 
