@@ -59,6 +59,19 @@ impl Rigid {
         }
     }
 
+    /// The motion that undoes `self`.
+    pub fn inverse(&self) -> Rigid {
+        let r = Rigid {
+            cos: self.cos,
+            sin: -self.sin,
+            t: DVec2::ZERO,
+        };
+        Rigid {
+            t: -r.rotate(self.t),
+            ..r
+        }
+    }
+
     pub fn angle(&self) -> f64 {
         self.sin.atan2(self.cos)
     }
@@ -73,7 +86,7 @@ pub fn cross(a: DVec2, b: DVec2, c: DVec2) -> f64 {
 /// The convex hull (Andrew's monotone chain), counter-clockwise, without collinear points.
 pub fn convex_hull(points: &[DVec2]) -> Vec<DVec2> {
     let mut p: Vec<DVec2> = points.to_vec();
-    p.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    p.sort_unstable_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
     p.dedup();
     if p.len() < 3 {
         return p;
@@ -195,6 +208,7 @@ mod tests {
         let q = Rigid::new(0.3, DVec2::new(1.0, -1.0));
         let p = DVec2::new(2.0, 7.0);
         assert!((q.after(&r).apply(p) - q.apply(r.apply(p))).length() < 1e-12);
+        assert!((q.inverse().apply(q.apply(p)) - p).length() < 1e-12);
     }
 
     #[test]

@@ -15,7 +15,7 @@ use glam::DVec2;
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
 
-/// A multiply-rotate hasher for the grid's small integer keys (the std SipHash is a tenth of
+/// A multiply-rotate hasher for small integer keys (grid cells, sides) (the std SipHash is a tenth of
 /// the unfolder's time otherwise). Deterministic: no random seed.
 #[derive(Default, Clone, Copy)]
 pub struct CellHasher(u64);
@@ -32,6 +32,12 @@ impl Hasher for CellHasher {
     fn write_i32(&mut self, i: i32) {
         self.write_u64(i as u32 as u64);
     }
+    fn write_u32(&mut self, i: u32) {
+        self.write_u64(i as u64);
+    }
+    fn write_usize(&mut self, i: usize) {
+        self.write_u64(i as u64);
+    }
     fn write_u64(&mut self, i: u64) {
         self.0 = (self.0.rotate_left(5) ^ i).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
     }
@@ -39,10 +45,61 @@ impl Hasher for CellHasher {
 
 type CellMap = HashMap<(i32, i32), Vec<u32>, BuildHasherDefault<CellHasher>>;
 
+/// A map with [`CellHasher`] (small integer keys, deterministic).
+pub type FastMap<K, V> = HashMap<K, V, BuildHasherDefault<CellHasher>>;
+/// A set with [`CellHasher`].
+pub type FastSet<K> = std::collections::HashSet<K, BuildHasherDefault<CellHasher>>;
+
 /// Whether the interiors of convex polygons `a` and `b` overlap by more than `eps` (see the module
 /// docs). Either winding; degenerate edges are skipped.
 pub fn convex_overlap(a: &[DVec2], b: &[DVec2], eps: f64) -> bool {
-    !separated_by_edges_of(a, b, eps) && !separated_by_edges_of(b, a, eps)
+    // Triangles and trapezoid tabs as fixed-size arrays (unrolled loops, the same arithmetic).
+    fn fixed<const N: usize, const M: usize>(a: &[DVec2], b: &[DVec2], eps: f64) -> bool {
+        let a: &[DVec2; N] = a.try_into().unwrap();
+        let b: &[DVec2; M] = b.try_into().unwrap();
+        !separated_fixed(a, b, eps) && !separated_fixed(b, a, eps)
+    }
+    match (a.len(), b.len()) {
+        (3, 3) => fixed::<3, 3>(a, b, eps),
+        (3, 4) => fixed::<3, 4>(a, b, eps),
+        (4, 3) => fixed::<4, 3>(a, b, eps),
+        (4, 4) => fixed::<4, 4>(a, b, eps),
+        _ => !separated_by_edges_of(a, b, eps) && !separated_by_edges_of(b, a, eps),
+    }
+}
+
+/// [`separated_by_edges_of`] for polygons of known sizes.
+#[inline(always)]
+fn separated_fixed<const N: usize, const M: usize>(
+    p: &[DVec2; N],
+    q: &[DVec2; M],
+    eps: f64,
+) -> bool {
+    for i in 0..N {
+        let e = p[(i + 1) % N] - p[i];
+        let len2 = e.length_squared();
+        if len2 == 0.0 {
+            continue;
+        }
+        let n = e.perp();
+        let (mut plo, mut phi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for v in p {
+            let d = n.dot(*v);
+            plo = plo.min(d);
+            phi = phi.max(d);
+        }
+        let (mut qlo, mut qhi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for v in q {
+            let d = n.dot(*v);
+            qlo = qlo.min(d);
+            qhi = qhi.max(d);
+        }
+        let overlap = phi.min(qhi) - plo.max(qlo);
+        if overlap <= 0.0 || overlap * overlap <= eps * eps * len2 {
+            return true;
+        }
+    }
+    false
 }
 
 fn separated_by_edges_of(p: &[DVec2], q: &[DVec2], eps: f64) -> bool {
@@ -93,20 +150,37 @@ pub fn bounds(p: &[DVec2]) -> (DVec2, DVec2) {
 #[derive(Clone, Debug)]
 pub struct Grid {
     cell: f64,
+    inv: f64,
     cells: CellMap,
+}
+
+/// `floor(x)` as an i32, clamped (the libm call is a tenth of the unfolder's time otherwise).
+#[inline]
+fn floor_i32(x: f64) -> i32 {
+    let x = x.clamp(-1e9, 1e9);
+    let i = x as i32;
+    if (i as f64) > x { i - 1 } else { i }
 }
 
 impl Grid {
     pub fn new(cell: f64) -> Grid {
+        let cell = cell.max(1e-9);
         Grid {
-            cell: cell.max(1e-9),
+            cell,
+            inv: 1.0 / cell,
             cells: CellMap::default(),
         }
     }
 
+    #[inline]
     fn range(&self, lo: DVec2, hi: DVec2) -> (i32, i32, i32, i32) {
-        let c = |v: f64| (v / self.cell).floor().clamp(-1e9, 1e9) as i32;
+        let c = |v: f64| floor_i32(v * self.inv);
         (c(lo.x), c(hi.x), c(lo.y), c(hi.y))
+    }
+
+    /// The cell size, mm.
+    pub fn cell(&self) -> f64 {
+        self.cell
     }
 
     pub fn insert(&mut self, lo: DVec2, hi: DVec2, id: u32) {
@@ -118,7 +192,22 @@ impl Grid {
         }
     }
 
-    /// Ids whose boxes may meet the box `lo..hi`, each once, in increasing order.
+    /// Removes `id`, inserted with the box `lo..hi`.
+    pub fn remove(&mut self, lo: DVec2, hi: DVec2, id: u32) {
+        let (x0, x1, y0, y1) = self.range(lo, hi);
+        for x in x0..=x1 {
+            for y in y0..=y1 {
+                if let Some(v) = self.cells.get_mut(&(x, y))
+                    && let Some(k) = v.iter().position(|&i| i == id)
+                {
+                    v.swap_remove(k);
+                }
+            }
+        }
+    }
+
+    /// Ids whose boxes may meet the box `lo..hi`, each once (in increasing order when the box
+    /// spans several cells, in insertion order when one).
     pub fn query(&self, lo: DVec2, hi: DVec2, out: &mut Vec<u32>) {
         out.clear();
         let (x0, x1, y0, y1) = self.range(lo, hi);
@@ -129,8 +218,10 @@ impl Grid {
                 }
             }
         }
-        out.sort_unstable();
-        out.dedup();
+        if x0 != x1 || y0 != y1 {
+            out.sort_unstable();
+            out.dedup();
+        }
     }
 }
 
