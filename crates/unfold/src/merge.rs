@@ -270,14 +270,22 @@ impl State<'_> {
     }
 
     /// The narrowest free angle (degrees) at one end of a side of length `l` that still takes
-    /// the lowest allowed tab (leaning one degree inside it, 60 degrees at the other end).
+    /// the lowest allowed tab (leaning one degree inside it, 60 degrees at the other end, or 90
+    /// on a side too short for 60).
     fn narrowest(&self, l: f64) -> f64 {
         let t = &self.o.tabs;
-        let h = t.min_fraction * t.height_mm.min(0.5 * l);
+        let h = crate::tabs::heights(l, t).1;
         if h <= 0.0 {
             return 0.0;
         }
-        let cot = (0.9 * l / h - 1.0 / 60f64.to_radians().tan()).max(1e-9);
+        // The other end at 60 degrees, or at 90 where a short side needs steep ends.
+        let cot60 = 1.0 / 60f64.to_radians().tan();
+        let other = if l - 2.0 * h * cot60 >= 0.1 * l {
+            cot60
+        } else {
+            0.0
+        };
+        let cot = (0.9 * l / h - other).max(1e-9);
         (1.0 / cot).atan().to_degrees() + 1.0 - 1e-6
     }
 

@@ -8,12 +8,17 @@
 //! such as the gap a cut opens at a vertex, leans along the gap's far edge). A tab must not
 //! overlap any face or tab of its own island ([`crate::overlap::convex_overlap`]); when the full
 //! tab does, shallower base angles and lower heights are tried, down to `min_fraction` of the
-//! full height, so a tab is never a sliver. Tabs never meet other islands because the layout keeps
+//! full height, and never below `min_height_mm` (so a tab is never a sliver). On a side too short
+//! for a tab of that height at the usual base angles (shorter than about `2.3 * min_height_mm`),
+//! the full height is `min_height_mm` and steeper ends (75 and 90 degrees) are tried, as a
+//! builder's tab on a short edge is a narrow flap rather than a sliver. Tabs never meet other
+//! islands because the layout keeps
 //! islands apart with their tabs. Edges whose tab fits on one side only are given their tabs
 //! first, so a tab that could go either way does not take the room of one that could not.
 //!
 //! In [`TabMode::One`] each cut edge gets exactly one tab, on the side where the larger tab fits
-//! (the lower half-edge on ties). When neither side has room the edge is reported as a
+//! (the lower half-edge on ties): a tab that would have to shrink below the minimum on one side
+//! goes to the other. When neither side has room the edge is reported as a
 //! [`Conflict`] naming the face in the way, and the caller cuts the island between them
 //! ([`crate::split`]) and tries again.
 
@@ -43,6 +48,9 @@ pub struct TabOptions {
     pub height_mm: f64,
     /// The lowest tab allowed, as a fraction of the full height for its edge. Default 0.4.
     pub min_fraction: f64,
+    /// The lowest tab allowed on any edge, mm (a lower tab is a sliver no one can glue; see
+    /// [`heights`]). Default 1.5.
+    pub min_height_mm: f64,
 }
 
 impl Default for TabOptions {
@@ -51,6 +59,7 @@ impl Default for TabOptions {
             mode: TabMode::One,
             height_mm: 5.0,
             min_fraction: 0.4,
+            min_height_mm: 1.5,
         }
     }
 }
@@ -75,6 +84,8 @@ pub struct Conflict {
 }
 
 const ANGLES: [f64; 3] = [60.0, 45.0, 30.0];
+/// Steeper ends, tried only at heights the usual angles cannot reach on a short side.
+const STEEP: [f64; 2] = [75.0, 90.0];
 const HEIGHTS: [f64; 7] = [1.0, 0.85, 0.7, 0.6, 0.5, 0.45, 0.4];
 
 /// The trapezoid on side `a -> b` (see the module docs), or None when its top would vanish.
@@ -95,16 +106,28 @@ pub fn trapezoid(a: DVec2, b: DVec2, h: f64, alpha_deg: f64, beta_deg: f64) -> O
     Some([a, b, b + h * n - h * cb * u, a + h * n + h * ca * u])
 }
 
+/// The full and the lowest tab height on a side of length `l`, mm: the full height is
+/// `min(height_mm, max(l / 2, min_height_mm))` and the lowest `max(min_fraction * full,
+/// min_height_mm)`, never above the full height.
+pub fn heights(l: f64, options: &TabOptions) -> (f64, f64) {
+    let full = options.height_mm.min((0.5 * l).max(options.min_height_mm));
+    let lowest = (options.min_fraction * full)
+        .max(options.min_height_mm)
+        .min(full);
+    (full, lowest)
+}
+
 /// The tab shapes tried on side `a -> b`, best first (tallest, then steepest ends): heights
-/// from the full `min(height, side / 2)` down to `min_fraction` of it, base angles of 60, 45 and
-/// 30 degrees and a lean along the free angle `free_a` / `free_b` (degrees) outside the island at
-/// each end. Each comes with its height.
+/// from the full height of [`heights`] down to the lowest, base angles of 60, 45 and 30 degrees
+/// and a lean along the free angle `free_a` / `free_b` (degrees) outside the island at each end;
+/// at a height none of those reach (a short side) ends of 75 and 90 degrees where the free
+/// angle allows. Each comes with its height.
 pub fn shapes(a: DVec2, b: DVec2, options: &TabOptions, free_a: f64, free_b: f64) -> Shapes {
     let l = (b - a).length();
     if l <= 0.0 {
         return Shapes { list: Vec::new() };
     }
-    let full = options.height_mm.min(0.5 * l);
+    let (full, lowest) = heights(l, options);
     let (aa, na) = end_angles(free_a);
     let (ab, nb) = end_angles(free_b);
     let mut out = Shapes {
@@ -112,13 +135,20 @@ pub fn shapes(a: DVec2, b: DVec2, options: &TabOptions, free_a: f64, free_b: f64
     };
     let cot = |d: f64| 1.0 / d.to_radians().tan();
     let (ca, cb) = (aa.map(cot), ab.map(cot));
+    let steep = |free: f64| STEEP.map(|d| if d < free - 0.5 { cot(d) } else { f64::NAN });
+    let (sa, sb) = (steep(free_a), steep(free_b));
     let u = (b - a) / l;
     let n = DVec2::new(u.y, -u.x);
-    for &frac in HEIGHTS
+    let mut hs: Vec<f64> = HEIGHTS
         .iter()
-        .filter(|&&f| f >= options.min_fraction - 1e-12)
-    {
-        let h = frac * full;
+        .map(|&f| f * full)
+        .filter(|&h| h >= lowest - 1e-9)
+        .collect();
+    if hs.last().is_some_and(|&h| h > lowest + 1e-9) {
+        hs.push(lowest);
+    }
+    for h in hs {
+        let before = out.list.len();
         for &x in &ca[..na] {
             for &y in &cb[..nb] {
                 if l - h * (x + y) < 0.1 * l {
@@ -126,6 +156,17 @@ pub fn shapes(a: DVec2, b: DVec2, options: &TabOptions, free_a: f64, free_b: f64
                 }
                 out.list
                     .push(([a, b, b + h * n - h * y * u, a + h * n + h * x * u], h));
+            }
+        }
+        if out.list.len() == before {
+            for &x in sa.iter().filter(|x| !x.is_nan()) {
+                for &y in sb.iter().filter(|y| !y.is_nan()) {
+                    if l - h * (x + y) < 0.1 * l {
+                        continue;
+                    }
+                    out.list
+                        .push(([a, b, b + h * n - h * y * u, a + h * n + h * x * u], h));
+                }
             }
         }
     }

@@ -270,8 +270,37 @@ fn check(name: &str, m: &Mesh, faces: usize) -> Option<String> {
         }
     }
     let r = &pc.report;
+    // The lowest tab on paper and the length of its edge.
+    let mut low: Option<(f64, f64)> = None;
+    for p in &pc.pieces {
+        if let PieceKind::Tab(_) = p.kind {
+            let q: Vec<DVec2> = p.polygon.iter().map(|q| DVec2::new(q[0], q[1])).collect();
+            let l = q[1].distance(q[0]);
+            let u = (q[1] - q[0]) / l;
+            let h = (q[3] - q[0])
+                .perp_dot(u)
+                .abs()
+                .max((q[2] - q[0]).perp_dot(u).abs());
+            if low.is_none_or(|(lh, _)| h < lh) {
+                low = Some((h, l));
+            }
+        }
+    }
+    // No sliver tabs: every tab is at least the minimum height (cut edges left without a tab are
+    // reported, and none are expected here).
+    let min_h = options.tabs.min_height_mm.min(options.tabs.height_mm);
+    if let Some((h, l)) = low {
+        assert!(
+            h >= min_h - 1e-6,
+            "{name} at {faces}: a {h:.2} mm tab on a {l:.2} mm edge, below the {min_h} mm minimum"
+        );
+    }
+    assert_eq!(
+        r.edges_without_tab, 0,
+        "{name} at {faces}: edges left without a tab"
+    );
     Some(format!(
-        "{name:28} {faces:5} faces: {:3} islands {:2} pages {:4} tabs {:5} pieces, splits {}+{}, smallest tab {:.1} mm, number {:.1} mm",
+        "{name:28} {faces:5} faces: {:3} islands {:2} pages {:4} tabs {:5} pieces, splits {}+{}, smallest tab {:.2} mm (edge {:.2} mm), number {:.1} mm",
         r.islands,
         r.pages,
         r.tabs,
@@ -279,6 +308,7 @@ fn check(name: &str, m: &Mesh, faces: usize) -> Option<String> {
         r.splits_for_tabs,
         r.splits_for_pages,
         r.smallest_tab_mm.unwrap_or(0.0),
+        low.map_or(0.0, |x| x.1),
         r.smallest_number_mm.unwrap_or(0.0)
     ))
 }
