@@ -49,7 +49,9 @@ pub struct TabOptions {
     /// The lowest tab allowed, as a fraction of the full height for its edge. Default 0.4.
     pub min_fraction: f64,
     /// The lowest tab allowed on any edge, mm (a lower tab is a sliver no one can glue; see
-    /// [`heights`]). Default 1.5.
+    /// [`heights`]). Default 0.75: at 5,000 faces on a 100 mm model the edges average about
+    /// 2 mm, and a higher minimum cuts more islands for the room (1 mm cost the cow 7 of 70 more
+    /// islands than Blender's add-on); raise it for larger models.
     pub min_height_mm: f64,
 }
 
@@ -59,7 +61,7 @@ impl Default for TabOptions {
             mode: TabMode::One,
             height_mm: 5.0,
             min_fraction: 0.4,
-            min_height_mm: 1.5,
+            min_height_mm: 0.75,
         }
     }
 }

@@ -100,6 +100,10 @@ pub struct Args {
     /// Full glue-tab height, mm.
     #[arg(long, default_value_t = 5.0, value_name = "MM")]
     pub tab_height_mm: f64,
+    /// The lowest glue tab allowed, mm: a tab that would shrink below it goes to the other side
+    /// of its edge, or the island is cut to make room (short edges get steep, narrow flaps).
+    #[arg(long, default_value_t = 0.75, value_name = "MM")]
+    pub min_tab_mm: f64,
     /// Leave holes in open meshes open (their edges become free cut edges) instead of capping them.
     #[arg(long)]
     pub keep_holes: bool,
@@ -149,6 +153,9 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
     }
     if !(args.tab_height_mm > 0.0 && args.tab_height_mm.is_finite()) {
         return Err(bad_input("--tab-height-mm: give a positive number of mm"));
+    }
+    if !(args.min_tab_mm >= 0.0 && args.min_tab_mm.is_finite()) {
+        return Err(bad_input("--min-tab-mm: give a number of mm, 0 or more"));
     }
 
     // Simplify (carrying the saliency).
@@ -227,6 +234,7 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
                 TabsArg::None => TabMode::None,
             },
             height_mm: args.tab_height_mm,
+            min_height_mm: args.min_tab_mm,
             ..TabOptions::default()
         },
         title: title.clone(),
@@ -660,13 +668,14 @@ fn html_report(
         (
             "tabs".into(),
             format!(
-                "{}, {} mm high",
+                "{}, {} mm high, at least {} mm",
                 match args.tabs {
                     TabsArg::One => "one per cut edge",
                     TabsArg::Both => "on both sides of each cut edge",
                     TabsArg::None => "none",
                 },
-                args.tab_height_mm
+                args.tab_height_mm,
+                args.min_tab_mm
             ),
         ),
         (
