@@ -76,6 +76,12 @@ fn slice(poly: &[DVec2], y: f64) -> Option<(f64, f64)> {
     (lo <= hi).then_some((lo, hi))
 }
 
+/// How far from its side a number of size `s` mm reaches into the polygon it sits in, mm (the
+/// gap of [`along_side`] plus the cap height).
+pub fn band(s: f64) -> f64 {
+    0.25 + 0.12 * s + CAP_HEIGHT * s
+}
+
 /// Places `chars` characters along the side from `o` in direction `u` (unit), inside convex
 /// `poly` (which lies to the left of the side), at most `max` and at least `min` mm.
 pub fn along_side(

@@ -627,6 +627,8 @@ pub fn papercraft(
                 fold_deg: None,
             });
         }
+        // Per face, the band along its sides that its own edge numbers take, mm.
+        let mut number_band = vec![0.0f64; isl.faces.len()];
         for (k, &f) in isl.faces.iter().enumerate() {
             let t = isl.corners[k];
             pieces.push(Piece {
@@ -707,6 +709,10 @@ pub fn papercraft(
                 };
                 smallest_number =
                     Some(smallest_number.map_or(placed.size, |s: f64| s.min(placed.size)));
+                if !tab_of.contains_key(&h) {
+                    number_band[k] =
+                        number_band[k].max(crate::labels::band(placed.size) + 0.2 * placed.size);
+                }
                 page_out.texts.push(Text {
                     role: Role::Number,
                     text,
@@ -717,15 +723,19 @@ pub fn papercraft(
                 });
             }
         }
-        // Island id in the face with the largest incircle.
+        // Island id in the face with the largest incircle clear of the face's own edge numbers
+        // (the incircle less the band they take along the sides), so the two never collide.
         let (centre, r) = isl
             .corners
             .iter()
-            .map(incircle)
-            .fold(
-                (DVec2::ZERO, -1.0),
-                |best, c| if c.1 > best.1 { c } else { best },
-            );
+            .zip(&number_band)
+            .map(|(t, &band)| {
+                let (c, r) = incircle(t);
+                (c, r - band)
+            })
+            .fold((DVec2::ZERO, f64::NEG_INFINITY), |best, c| {
+                if c.1 > best.1 { c } else { best }
+            });
         let name = &island_name[i];
         let size = size_in_circle(r, name.len())
             .min(options.island_id_mm)
