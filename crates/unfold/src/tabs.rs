@@ -3,24 +3,26 @@
 //! A tab on side `a -> b` of a face (the face lies to its left) is the trapezoid
 //! `a, b, b + h n - h cot(beta) u, a + h n + h cot(alpha) u` with `u` along the side, `n` its
 //! outward normal, height `h` and base angles `alpha` at `a` and `beta` at `b`. The full tab has
-//! `h = min(height, side / 2)` and base angles of 60 degrees (as Blender's add-on), or less where
-//! the free angle outside the island at that end of the side is smaller (a tab beside a narrow gap,
-//! such as the gap a cut opens at a vertex, leans along the gap's far edge). A tab must not
-//! overlap any face or tab of its own island ([`crate::overlap::convex_overlap`]); when the full
-//! tab does, shallower base angles and lower heights are tried, down to `min_fraction` of the
-//! full height, and never below `min_height_mm` (so a tab is never a sliver). On a side too short
-//! for a tab of that height at the usual base angles (shorter than about `2.3 * min_height_mm`),
-//! the full height is `min_height_mm` and steeper ends (75 and 90 degrees) are tried, as a
-//! builder's tab on a short edge is a narrow flap rather than a sliver. Tabs never meet other
-//! islands because the layout keeps
-//! islands apart with their tabs. Edges whose tab fits on one side only are given their tabs
-//! first, so a tab that could go either way does not take the room of one that could not.
+//! `h = min(height, side / 2)` (as Blender's add-on), but at least `min_height_mm` (see
+//! [`heights`]), and base angles of 60 degrees, or less where the free angle outside the island
+//! at that end of the side is smaller (a tab beside a narrow gap, such as the gap a cut opens at a
+//! vertex, leans along the gap's far edge). On a side too short for a 60-degree tab of the
+//! minimum height (shorter than about `1.3 * min_height_mm`) ends of 75 and 90 degrees are tried:
+//! a narrow flap a builder can still glue, where Blender's add-on draws a sliver of half the
+//! side. A tab must not overlap any face or tab of its own island
+//! ([`crate::overlap::convex_overlap`]); when the full tab does, shallower base angles and lower
+//! heights are tried, down to `min_fraction` of the full height and never below
+//! `min_height_mm`, so a tab is never a sliver. Tabs never meet other islands because the layout
+//! keeps islands apart with their tabs. Edges whose tab fits on one side only are given their
+//! tabs first, so a tab that could go either way does not take the room of one that could not.
 //!
 //! In [`TabMode::One`] each cut edge gets exactly one tab, on the side where the larger tab fits
 //! (the lower half-edge on ties): a tab that would have to shrink below the minimum on one side
-//! goes to the other. When neither side has room the edge is reported as a
-//! [`Conflict`] naming the face in the way, and the caller cuts the island between them
-//! ([`crate::split`]) and tries again.
+//! goes to the other. When neither side has room only because tabs placed before are in the way,
+//! those (at most two) move to the other side of their own edges where they fit there
+//! (`move_blockers`). When there is still no room the edge is reported as a [`Conflict`] naming
+//! the face in the way, and the caller cuts the island between them ([`crate::split`]) and tries
+//! again.
 
 use crate::gluing::Gluing;
 use crate::islands::Net;
@@ -49,10 +51,14 @@ pub struct TabOptions {
     /// The lowest tab allowed, as a fraction of the full height for its edge. Default 0.4.
     pub min_fraction: f64,
     /// The lowest tab allowed on any edge, mm (a lower tab is a sliver no one can glue; see
-    /// [`heights`]). Default 0.75: at 5,000 faces on a 100 mm model the edges average about
-    /// 2 mm, and a higher minimum cuts more islands for the room (1 mm cost the cow 7 of 70 more
-    /// islands than Blender's add-on); raise it for larger models.
+    /// [`heights`]). Default 1: at 5,000 faces on a 100 mm model the edges average about 2 mm,
+    /// and a higher minimum cuts more islands for the room (1.5 mm gave the cow 71 islands
+    /// where Blender's add-on has 70); raise it for larger models.
     pub min_height_mm: f64,
+    /// When neither side of an edge has room only because placed tabs are in the way, move
+    /// those (at most two) to the other side of their own edges where they fit, before the
+    /// island is cut. Default true.
+    pub move_blockers: bool,
 }
 
 impl Default for TabOptions {
@@ -61,7 +67,8 @@ impl Default for TabOptions {
             mode: TabMode::One,
             height_mm: 5.0,
             min_fraction: 0.4,
-            min_height_mm: 0.75,
+            min_height_mm: 1.0,
+            move_blockers: true,
         }
     }
 }
@@ -194,8 +201,18 @@ fn tab_hit(poly: &[DVec2; 4], ix: &IslandIndex, eps: f64, cand: &mut Vec<u32>) -
     ix.tabs.query(lo, hi, cand);
     cand.iter().find_map(|&c| {
         let (side, ref other) = ix.tab_list[c as usize];
-        convex_overlap(poly, other, eps).then_some(side / 3)
+        (!ix.dead[c as usize] && convex_overlap(poly, other, eps)).then_some(side / 3)
     })
+}
+
+/// The ids (in `ix.tab_list`) of every live placed tab of `ix` that `poly` overlaps.
+fn tab_hits(poly: &[DVec2; 4], ix: &IslandIndex, eps: f64, cand: &mut Vec<u32>) -> Vec<u32> {
+    let (lo, hi) = bounds(poly);
+    ix.tabs.query(lo, hi, cand);
+    cand.iter()
+        .copied()
+        .filter(|&c| !ix.dead[c as usize] && convex_overlap(poly, &ix.tab_list[c as usize].1, eps))
+        .collect()
 }
 
 /// The face of island `isl` (indexed by `ix`) that `poly` overlaps first, if any.
@@ -280,6 +297,8 @@ struct IslandIndex {
     faces: Grid,
     tabs: Grid,
     tab_list: Vec<(u32, [DVec2; 4])>,
+    /// Tabs of `tab_list` taken off again (moved to the other side of their edge).
+    dead: Vec<bool>,
 }
 
 /// The free angle outside the faces `corners` (found through `grid`; `take` says which count)
@@ -380,6 +399,7 @@ pub fn place_tabs(
                 faces: g,
                 tabs: Grid::new(cell),
                 tab_list: Vec::new(),
+                dead: Vec::new(),
             }
         })
         .collect();
@@ -400,6 +420,7 @@ pub fn place_tabs(
         let (lo, hi) = bounds(&t.polygon);
         ix.tabs.insert(lo, hi, ix.tab_list.len() as u32);
         ix.tab_list.push((t.side, t.polygon));
+        ix.dead.push(false);
     };
     let mut tabs = Vec::new();
     let mut kept_pair: crate::overlap::FastSet<u32> = Default::default();
@@ -456,6 +477,70 @@ pub fn place_tabs(
                 let pick = match (th, tp) {
                     (Ok(x), Ok(y)) => Some(if y.height > x.height + 1e-9 { y } else { x }),
                     (Ok(x), Err(_)) | (Err(_), Ok(x)) => Some(x),
+                    (Err(_), Err(_)) if options.move_blockers => {
+                        // Room among the faces but placed tabs in the way: move them to the
+                        // other side of their edges when they fit there.
+                        let mut moved = None;
+                        for found in [&first[i].0, &first[i].1] {
+                            let Ok(t) = found else { continue };
+                            let isl = net.face_island[(t.side / 3) as usize] as usize;
+                            let hits = tab_hits(&t.polygon, &index[isl], eps, &mut candidates);
+                            if hits.is_empty() || hits.len() > 2 {
+                                continue;
+                            }
+                            for &c in &hits {
+                                index[isl].dead[c as usize] = true;
+                            }
+                            add(t, &mut index);
+                            let mine = index[isl].tab_list.len() - 1;
+                            let mut placed = Vec::new();
+                            for &c in &hits {
+                                let side = index[isl].tab_list[c as usize].0;
+                                let other = gluing.partner[side as usize];
+                                match best(other, &index, true, &mut candidates) {
+                                    Ok(o) => {
+                                        add(&o, &mut index);
+                                        placed.push((side, o));
+                                    }
+                                    Err(_) => break,
+                                }
+                            }
+                            if placed.len() == hits.len() {
+                                moved = Some((t.clone(), placed));
+                                break;
+                            }
+                            // Undo: the new tabs off, the old ones back.
+                            for (_, o) in &placed {
+                                let oi = net.face_island[(o.side / 3) as usize] as usize;
+                                let last = index[oi]
+                                    .tab_list
+                                    .iter()
+                                    .rposition(|x| x.0 == o.side)
+                                    .expect("just placed");
+                                index[oi].dead[last] = true;
+                            }
+                            index[isl].dead[mine] = true;
+                            for &c in &hits {
+                                index[isl].dead[c as usize] = false;
+                            }
+                        }
+                        if let Some((t, placed)) = moved {
+                            for (old_side, o) in placed {
+                                tabs.retain(|x: &Tab| x.side != old_side);
+                                tabs.push(o);
+                            }
+                            tabs.push(t);
+                        } else {
+                            let b = best(h, &index, true, &mut candidates)
+                                .err()
+                                .unwrap_or(h / 3);
+                            conflicts.push(Conflict {
+                                face: h / 3,
+                                blocker: b,
+                            });
+                        }
+                        None
+                    }
                     (Err(_), Err(_)) => {
                         let b = best(h, &index, true, &mut candidates)
                             .err()

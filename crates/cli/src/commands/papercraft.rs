@@ -102,7 +102,7 @@ pub struct Args {
     pub tab_height_mm: f64,
     /// The lowest glue tab allowed, mm: a tab that would shrink below it goes to the other side
     /// of its edge, or the island is cut to make room (short edges get steep, narrow flaps).
-    #[arg(long, default_value_t = 0.75, value_name = "MM")]
+    #[arg(long, default_value_t = 1.0, value_name = "MM")]
     pub min_tab_mm: f64,
     /// Leave holes in open meshes open (their edges become free cut edges) instead of capping them.
     #[arg(long)]
