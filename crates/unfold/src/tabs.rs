@@ -599,4 +599,25 @@ mod tests {
         assert!((t[2].x - 7.0).abs() < 1e-12);
         assert!(trapezoid(DVec2::ZERO, DVec2::new(1.0, 0.0), 3.0, 45.0, 45.0).is_none());
     }
+
+    #[test]
+    fn a_short_side_gets_a_steep_flap_of_the_minimum_height_not_a_sliver() {
+        let o = TabOptions::default();
+        // Half a 0.5 mm side would be a 0.25 mm sliver (Blender's add-on draws that).
+        let list = shapes(DVec2::ZERO, DVec2::new(0.5, 0.0), &o, 180.0, 180.0);
+        assert!(!list.is_empty());
+        assert!(list.iter().all(|(_, h)| *h >= o.min_height_mm - 1e-12));
+        // A 60-degree tab that high needs a side of about 1.3 mm: the ends are steeper, and the
+        // top keeps at least a tenth of the side.
+        let (p, _) = &list[0];
+        assert!((p[2] - p[3]).length() >= 0.05 - 1e-12);
+        assert!(p[2].y < -0.99 && p[3].y < -0.99);
+        // Where the free angle is narrow at both ends no steep end fits: no tab at all.
+        assert!(shapes(DVec2::ZERO, DVec2::new(0.5, 0.0), &o, 40.0, 40.0).is_empty());
+        // A long side keeps the usual heights: full 5 mm down to 0.4 of it.
+        let long = shapes(DVec2::ZERO, DVec2::new(20.0, 0.0), &o, 180.0, 180.0);
+        assert_eq!(long[0].1, 5.0);
+        assert!((long[long.len() - 1].1 - 2.0).abs() < 1e-12);
+        assert_eq!(heights(3.0, &o), (1.5, 1.0));
+    }
 }
