@@ -337,6 +337,12 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
         r.tabs,
         args.out.display()
     ));
+    if r.edges_without_tab > 0 {
+        ui.note(format!(
+            "{} cut edges have no tab: not even a single face left room for a tab of {} mm (--min-tab-mm) on either side; glue them edge to edge with tape, or give a larger --scale or a lower --min-tab-mm",
+            r.edges_without_tab, args.min_tab_mm
+        ));
+    }
     Ok(())
 }
 
