@@ -3,19 +3,26 @@
 //! A tab on side `a -> b` of a face (the face lies to its left) is the trapezoid
 //! `a, b, b + h n - h cot(beta) u, a + h n + h cot(alpha) u` with `u` along the side, `n` its
 //! outward normal, height `h` and base angles `alpha` at `a` and `beta` at `b`. The full tab has
-//! `h = min(height, side / 2)` and base angles of 60 degrees (as Blender's add-on), or less where
-//! the free angle outside the island at that end of the side is smaller (a tab beside a narrow gap,
-//! such as the gap a cut opens at a vertex, leans along the gap's far edge). A tab must not
-//! overlap any face or tab of its own island ([`crate::overlap::convex_overlap`]); when the full
-//! tab does, shallower base angles and lower heights are tried, down to `min_fraction` of the
-//! full height, so a tab is never a sliver. Tabs never meet other islands because the layout keeps
-//! islands apart with their tabs. Edges whose tab fits on one side only are given their tabs
-//! first, so a tab that could go either way does not take the room of one that could not.
+//! `h = min(height, side / 2)` (as Blender's add-on), but at least `min_height_mm` (see
+//! [`heights`]), and base angles of 60 degrees, or less where the free angle outside the island
+//! at that end of the side is smaller (a tab beside a narrow gap, such as the gap a cut opens at a
+//! vertex, leans along the gap's far edge). On a side too short for a 60-degree tab of the
+//! minimum height (shorter than about `1.3 * min_height_mm`) ends of 75 and 90 degrees are tried:
+//! a narrow flap a builder can still glue, where Blender's add-on draws a sliver of half the
+//! side. A tab must not overlap any face or tab of its own island
+//! ([`crate::overlap::convex_overlap`]); when the full tab does, shallower base angles and lower
+//! heights are tried, down to `min_fraction` of the full height and never below
+//! `min_height_mm`, so a tab is never a sliver. Tabs never meet other islands because the layout
+//! keeps islands apart with their tabs. Edges whose tab fits on one side only are given their
+//! tabs first, so a tab that could go either way does not take the room of one that could not.
 //!
 //! In [`TabMode::One`] each cut edge gets exactly one tab, on the side where the larger tab fits
-//! (the lower half-edge on ties). When neither side has room the edge is reported as a
-//! [`Conflict`] naming the face in the way, and the caller cuts the island between them
-//! ([`crate::split`]) and tries again.
+//! (the lower half-edge on ties): a tab that would have to shrink below the minimum on one side
+//! goes to the other. When neither side has room only because tabs placed before are in the way,
+//! those (at most two) move to the other side of their own edges where they fit there
+//! (`move_blockers`). When there is still no room the edge is reported as a [`Conflict`] naming
+//! the face in the way, and the caller cuts the island between them ([`crate::split`]) and tries
+//! again.
 
 use crate::gluing::Gluing;
 use crate::islands::Net;
@@ -43,6 +50,15 @@ pub struct TabOptions {
     pub height_mm: f64,
     /// The lowest tab allowed, as a fraction of the full height for its edge. Default 0.4.
     pub min_fraction: f64,
+    /// The lowest tab allowed on any edge, mm (a lower tab is a sliver no one can glue; see
+    /// [`heights`]). Default 1: at 5,000 faces on a 100 mm model the edges average about 2 mm,
+    /// and a higher minimum cuts more islands for the room (1.5 mm gave the cow 71 islands
+    /// where Blender's add-on has 70); raise it for larger models.
+    pub min_height_mm: f64,
+    /// When neither side of an edge has room only because placed tabs are in the way, move
+    /// those (at most two) to the other side of their own edges where they fit, before the
+    /// island is cut. Default true.
+    pub move_blockers: bool,
 }
 
 impl Default for TabOptions {
@@ -51,6 +67,8 @@ impl Default for TabOptions {
             mode: TabMode::One,
             height_mm: 5.0,
             min_fraction: 0.4,
+            min_height_mm: 1.0,
+            move_blockers: true,
         }
     }
 }
@@ -75,6 +93,8 @@ pub struct Conflict {
 }
 
 const ANGLES: [f64; 3] = [60.0, 45.0, 30.0];
+/// Steeper ends, tried only at heights the usual angles cannot reach on a short side.
+const STEEP: [f64; 2] = [75.0, 90.0];
 const HEIGHTS: [f64; 7] = [1.0, 0.85, 0.7, 0.6, 0.5, 0.45, 0.4];
 
 /// The trapezoid on side `a -> b` (see the module docs), or None when its top would vanish.
@@ -95,16 +115,28 @@ pub fn trapezoid(a: DVec2, b: DVec2, h: f64, alpha_deg: f64, beta_deg: f64) -> O
     Some([a, b, b + h * n - h * cb * u, a + h * n + h * ca * u])
 }
 
+/// The full and the lowest tab height on a side of length `l`, mm: the full height is
+/// `min(height_mm, max(l / 2, min_height_mm))` and the lowest `max(min_fraction * full,
+/// min_height_mm)`, never above the full height.
+pub fn heights(l: f64, options: &TabOptions) -> (f64, f64) {
+    let full = options.height_mm.min((0.5 * l).max(options.min_height_mm));
+    let lowest = (options.min_fraction * full)
+        .max(options.min_height_mm)
+        .min(full);
+    (full, lowest)
+}
+
 /// The tab shapes tried on side `a -> b`, best first (tallest, then steepest ends): heights
-/// from the full `min(height, side / 2)` down to `min_fraction` of it, base angles of 60, 45 and
-/// 30 degrees and a lean along the free angle `free_a` / `free_b` (degrees) outside the island at
-/// each end. Each comes with its height.
+/// from the full height of [`heights`] down to the lowest, base angles of 60, 45 and 30 degrees
+/// and a lean along the free angle `free_a` / `free_b` (degrees) outside the island at each end;
+/// at a height none of those reach (a short side) ends of 75 and 90 degrees where the free
+/// angle allows. Each comes with its height.
 pub fn shapes(a: DVec2, b: DVec2, options: &TabOptions, free_a: f64, free_b: f64) -> Shapes {
     let l = (b - a).length();
     if l <= 0.0 {
         return Shapes { list: Vec::new() };
     }
-    let full = options.height_mm.min(0.5 * l);
+    let (full, lowest) = heights(l, options);
     let (aa, na) = end_angles(free_a);
     let (ab, nb) = end_angles(free_b);
     let mut out = Shapes {
@@ -112,13 +144,20 @@ pub fn shapes(a: DVec2, b: DVec2, options: &TabOptions, free_a: f64, free_b: f64
     };
     let cot = |d: f64| 1.0 / d.to_radians().tan();
     let (ca, cb) = (aa.map(cot), ab.map(cot));
+    let steep = |free: f64| STEEP.map(|d| if d < free - 0.5 { cot(d) } else { f64::NAN });
+    let (sa, sb) = (steep(free_a), steep(free_b));
     let u = (b - a) / l;
     let n = DVec2::new(u.y, -u.x);
-    for &frac in HEIGHTS
+    let mut hs: Vec<f64> = HEIGHTS
         .iter()
-        .filter(|&&f| f >= options.min_fraction - 1e-12)
-    {
-        let h = frac * full;
+        .map(|&f| f * full)
+        .filter(|&h| h >= lowest - 1e-9)
+        .collect();
+    if hs.last().is_some_and(|&h| h > lowest + 1e-9) {
+        hs.push(lowest);
+    }
+    for h in hs {
+        let before = out.list.len();
         for &x in &ca[..na] {
             for &y in &cb[..nb] {
                 if l - h * (x + y) < 0.1 * l {
@@ -126,6 +165,17 @@ pub fn shapes(a: DVec2, b: DVec2, options: &TabOptions, free_a: f64, free_b: f64
                 }
                 out.list
                     .push(([a, b, b + h * n - h * y * u, a + h * n + h * x * u], h));
+            }
+        }
+        if out.list.len() == before {
+            for &x in sa.iter().filter(|x| !x.is_nan()) {
+                for &y in sb.iter().filter(|y| !y.is_nan()) {
+                    if l - h * (x + y) < 0.1 * l {
+                        continue;
+                    }
+                    out.list
+                        .push(([a, b, b + h * n - h * y * u, a + h * n + h * x * u], h));
+                }
             }
         }
     }
@@ -151,8 +201,18 @@ fn tab_hit(poly: &[DVec2; 4], ix: &IslandIndex, eps: f64, cand: &mut Vec<u32>) -
     ix.tabs.query(lo, hi, cand);
     cand.iter().find_map(|&c| {
         let (side, ref other) = ix.tab_list[c as usize];
-        convex_overlap(poly, other, eps).then_some(side / 3)
+        (!ix.dead[c as usize] && convex_overlap(poly, other, eps)).then_some(side / 3)
     })
+}
+
+/// The ids (in `ix.tab_list`) of every live placed tab of `ix` that `poly` overlaps.
+fn tab_hits(poly: &[DVec2; 4], ix: &IslandIndex, eps: f64, cand: &mut Vec<u32>) -> Vec<u32> {
+    let (lo, hi) = bounds(poly);
+    ix.tabs.query(lo, hi, cand);
+    cand.iter()
+        .copied()
+        .filter(|&c| !ix.dead[c as usize] && convex_overlap(poly, &ix.tab_list[c as usize].1, eps))
+        .collect()
 }
 
 /// The face of island `isl` (indexed by `ix`) that `poly` overlaps first, if any.
@@ -237,6 +297,8 @@ struct IslandIndex {
     faces: Grid,
     tabs: Grid,
     tab_list: Vec<(u32, [DVec2; 4])>,
+    /// Tabs of `tab_list` taken off again (moved to the other side of their edge).
+    dead: Vec<bool>,
 }
 
 /// The free angle outside the faces `corners` (found through `grid`; `take` says which count)
@@ -337,6 +399,7 @@ pub fn place_tabs(
                 faces: g,
                 tabs: Grid::new(cell),
                 tab_list: Vec::new(),
+                dead: Vec::new(),
             }
         })
         .collect();
@@ -357,6 +420,7 @@ pub fn place_tabs(
         let (lo, hi) = bounds(&t.polygon);
         ix.tabs.insert(lo, hi, ix.tab_list.len() as u32);
         ix.tab_list.push((t.side, t.polygon));
+        ix.dead.push(false);
     };
     let mut tabs = Vec::new();
     let mut kept_pair: crate::overlap::FastSet<u32> = Default::default();
@@ -413,6 +477,70 @@ pub fn place_tabs(
                 let pick = match (th, tp) {
                     (Ok(x), Ok(y)) => Some(if y.height > x.height + 1e-9 { y } else { x }),
                     (Ok(x), Err(_)) | (Err(_), Ok(x)) => Some(x),
+                    (Err(_), Err(_)) if options.move_blockers => {
+                        // Room among the faces but placed tabs in the way: move them to the
+                        // other side of their edges when they fit there.
+                        let mut moved = None;
+                        for found in [&first[i].0, &first[i].1] {
+                            let Ok(t) = found else { continue };
+                            let isl = net.face_island[(t.side / 3) as usize] as usize;
+                            let hits = tab_hits(&t.polygon, &index[isl], eps, &mut candidates);
+                            if hits.is_empty() || hits.len() > 2 {
+                                continue;
+                            }
+                            for &c in &hits {
+                                index[isl].dead[c as usize] = true;
+                            }
+                            add(t, &mut index);
+                            let mine = index[isl].tab_list.len() - 1;
+                            let mut placed = Vec::new();
+                            for &c in &hits {
+                                let side = index[isl].tab_list[c as usize].0;
+                                let other = gluing.partner[side as usize];
+                                match best(other, &index, true, &mut candidates) {
+                                    Ok(o) => {
+                                        add(&o, &mut index);
+                                        placed.push((side, o));
+                                    }
+                                    Err(_) => break,
+                                }
+                            }
+                            if placed.len() == hits.len() {
+                                moved = Some((t.clone(), placed));
+                                break;
+                            }
+                            // Undo: the new tabs off, the old ones back.
+                            for (_, o) in &placed {
+                                let oi = net.face_island[(o.side / 3) as usize] as usize;
+                                let last = index[oi]
+                                    .tab_list
+                                    .iter()
+                                    .rposition(|x| x.0 == o.side)
+                                    .expect("just placed");
+                                index[oi].dead[last] = true;
+                            }
+                            index[isl].dead[mine] = true;
+                            for &c in &hits {
+                                index[isl].dead[c as usize] = false;
+                            }
+                        }
+                        if let Some((t, placed)) = moved {
+                            for (old_side, o) in placed {
+                                tabs.retain(|x: &Tab| x.side != old_side);
+                                tabs.push(o);
+                            }
+                            tabs.push(t);
+                        } else {
+                            let b = best(h, &index, true, &mut candidates)
+                                .err()
+                                .unwrap_or(h / 3);
+                            conflicts.push(Conflict {
+                                face: h / 3,
+                                blocker: b,
+                            });
+                        }
+                        None
+                    }
                     (Err(_), Err(_)) => {
                         let b = best(h, &index, true, &mut candidates)
                             .err()
@@ -470,5 +598,26 @@ mod tests {
         assert!((t[2].y + 3.0).abs() < 1e-12);
         assert!((t[2].x - 7.0).abs() < 1e-12);
         assert!(trapezoid(DVec2::ZERO, DVec2::new(1.0, 0.0), 3.0, 45.0, 45.0).is_none());
+    }
+
+    #[test]
+    fn a_short_side_gets_a_steep_flap_of_the_minimum_height_not_a_sliver() {
+        let o = TabOptions::default();
+        // Half a 0.5 mm side would be a 0.25 mm sliver (Blender's add-on draws that).
+        let list = shapes(DVec2::ZERO, DVec2::new(0.5, 0.0), &o, 180.0, 180.0);
+        assert!(!list.is_empty());
+        assert!(list.iter().all(|(_, h)| *h >= o.min_height_mm - 1e-12));
+        // A 60-degree tab that high needs a side of about 1.3 mm: the ends are steeper, and the
+        // top keeps at least a tenth of the side.
+        let (p, _) = &list[0];
+        assert!((p[2] - p[3]).length() >= 0.05 - 1e-12);
+        assert!(p[2].y < -0.99 && p[3].y < -0.99);
+        // Where the free angle is narrow at both ends no steep end fits: no tab at all.
+        assert!(shapes(DVec2::ZERO, DVec2::new(0.5, 0.0), &o, 40.0, 40.0).is_empty());
+        // A long side keeps the usual heights: full 5 mm down to 0.4 of it.
+        let long = shapes(DVec2::ZERO, DVec2::new(20.0, 0.0), &o, 180.0, 180.0);
+        assert_eq!(long[0].1, 5.0);
+        assert!((long[long.len() - 1].1 - 2.0).abs() < 1e-12);
+        assert_eq!(heights(3.0, &o), (1.5, 1.0));
     }
 }
