@@ -8,41 +8,9 @@ use serde_json::json;
 use std::net::SocketAddr;
 use std::time::Duration;
 
-/// An octahedron subdivided `n` times and pushed onto a sphere of radius 20 mm.
+/// An icosphere subdivided `n` times, radius 20 mm.
 fn sphere(n: usize) -> mesh::Mesh {
-    let mut p = vec![Vec3::X, -Vec3::X, Vec3::Y, -Vec3::Y, Vec3::Z, -Vec3::Z];
-    let mut f: Vec<[u32; 3]> = vec![
-        [0, 2, 4],
-        [2, 1, 4],
-        [1, 3, 4],
-        [3, 0, 4],
-        [2, 0, 5],
-        [1, 2, 5],
-        [3, 1, 5],
-        [0, 3, 5],
-    ];
-    for _ in 0..n {
-        let mut mid = std::collections::HashMap::new();
-        let mut next = Vec::new();
-        for t in &f {
-            let mut m = [0u32; 3];
-            for k in 0..3 {
-                let (a, b) = (t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3]));
-                m[k] = *mid.entry((a, b)).or_insert_with(|| {
-                    p.push(((p[a as usize] + p[b as usize]) * 0.5).normalize());
-                    (p.len() - 1) as u32
-                });
-            }
-            next.extend([
-                [t[0], m[0], m[2]],
-                [m[0], t[1], m[1]],
-                [m[2], m[1], t[2]],
-                m,
-            ]);
-        }
-        f = next;
-    }
-    mesh::Mesh::new(p.iter().map(|v| *v * 20.0).collect(), f, None).unwrap()
+    testmeshes::icosphere(Vec3::ZERO, 20.0, n as u32)
 }
 
 struct Fixture {

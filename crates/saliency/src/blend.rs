@@ -56,11 +56,10 @@ pub fn blend_one_ring(mesh: &Mesh, values: &[f32], options: &BlendOptions) -> Ve
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::synthetic::icosphere;
 
     #[test]
     fn blending_smooths_a_spike_and_keeps_the_mean_of_a_regular_mesh() {
-        let m = icosphere(1.0, 2);
+        let m = testmeshes::icosphere(glam::Vec3::ZERO, 1.0, 2);
         let mut v = vec![0.0f32; m.positions.len()];
         v[0] = 1.0;
         let b = blend_one_ring(&m, &v, &BlendOptions::default());

@@ -68,77 +68,6 @@ fn weld(positions: Vec<Vec3>, faces: Vec<[u32; 3]>) -> Mesh {
     m
 }
 
-/// An icosphere of `radius` mm: an icosahedron subdivided `levels` times, 10 * 4^levels + 2
-/// vertices.
-pub fn icosphere(radius: f32, levels: u32) -> Mesh {
-    let t = (1.0 + 5f32.sqrt()) / 2.0;
-    let mut p: Vec<Vec3> = [
-        (-1.0, t, 0.0),
-        (1.0, t, 0.0),
-        (-1.0, -t, 0.0),
-        (1.0, -t, 0.0),
-        (0.0, -1.0, t),
-        (0.0, 1.0, t),
-        (0.0, -1.0, -t),
-        (0.0, 1.0, -t),
-        (t, 0.0, -1.0),
-        (t, 0.0, 1.0),
-        (-t, 0.0, -1.0),
-        (-t, 0.0, 1.0),
-    ]
-    .iter()
-    .map(|&(x, y, z)| Vec3::new(x, y, z).normalize())
-    .collect();
-    let mut f: Vec<[u32; 3]> = vec![
-        [0, 11, 5],
-        [0, 5, 1],
-        [0, 1, 7],
-        [0, 7, 10],
-        [0, 10, 11],
-        [1, 5, 9],
-        [5, 11, 4],
-        [11, 10, 2],
-        [10, 7, 6],
-        [7, 1, 8],
-        [3, 9, 4],
-        [3, 4, 2],
-        [3, 2, 6],
-        [3, 6, 8],
-        [3, 8, 9],
-        [4, 9, 5],
-        [2, 4, 11],
-        [6, 2, 10],
-        [8, 6, 7],
-        [9, 8, 1],
-    ];
-    for _ in 0..levels {
-        let mut mid: HashMap<(u32, u32), u32> = HashMap::new();
-        let mut next = Vec::with_capacity(f.len() * 4);
-        let mut midpoint = |a: u32, b: u32, p: &mut Vec<Vec3>| -> u32 {
-            let key = (a.min(b), a.max(b));
-            *mid.entry(key).or_insert_with(|| {
-                p.push(((p[a as usize] + p[b as usize]) * 0.5).normalize());
-                (p.len() - 1) as u32
-            })
-        };
-        for &[a, b, c] in &f {
-            let ab = midpoint(a, b, &mut p);
-            let bc = midpoint(b, c, &mut p);
-            let ca = midpoint(c, a, &mut p);
-            next.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
-        }
-        f = next;
-    }
-    for q in &mut p {
-        *q *= radius;
-    }
-    Mesh {
-        positions: p,
-        faces: f,
-        parts: None,
-    }
-}
-
 /// A closed surface of revolution about +Z: `profile` is a list of (z, radius) from the bottom
 /// pole to the top pole (first and last radius 0), swept in `segments` steps.
 pub fn revolve(profile: &[(f32, f32)], segments: u32) -> Mesh {
@@ -291,7 +220,7 @@ mod tests {
     fn generated_meshes_are_closed_and_outward() {
         for m in [
             cube(10.0, 3),
-            icosphere(5.0, 2),
+            testmeshes::icosphere(Vec3::ZERO, 5.0, 2),
             capsule(3.0, 20.0, 8, 12),
             bumpy_sphere(10.0, 20, 24),
         ] {
@@ -299,7 +228,10 @@ mod tests {
             assert!(r.watertight, "{r}");
             assert!(mesh::volume::signed_volume(&m) > 0.0);
         }
-        assert_eq!(icosphere(1.0, 2).positions.len(), 162);
+        assert_eq!(
+            testmeshes::icosphere(Vec3::ZERO, 1.0, 2).positions.len(),
+            162
+        );
     }
 
     #[test]

@@ -148,7 +148,7 @@ pub fn vertex_views(
 mod tests {
     use super::*;
     use crate::depth::render_views;
-    use crate::synthetic::{cube, icosphere};
+    use crate::synthetic::cube;
     use crate::views::{Frame, viewpoints};
     use glam::{Quat, Vec3};
 
@@ -210,7 +210,7 @@ mod tests {
 
     #[test]
     fn every_vertex_of_a_closed_convex_mesh_is_visible_in_some_view() {
-        for m in [icosphere(30.0, 3), cube(20.0, 6)] {
+        for m in [testmeshes::icosphere(Vec3::ZERO, 30.0, 3), cube(20.0, 6)] {
             let o = ViewOptions::default();
             let frame = Frame::new(&m, &o).unwrap();
             let views = render_views(&m, &frame, &viewpoints(&o.directions, Quat::IDENTITY));
