@@ -8,8 +8,12 @@
 //! - [`islands`]: surface islands of one cluster smaller than a minimum area join the neighbouring
 //!   cluster they share the longest border with, so no material region is too small to make.
 //!
+//! - [`assign`]: which material or paper stock each cluster gets, shared by print, papercraft and
+//!   the report.
+//!
 //! Clusters are numbered from least salient (0) to most salient (k - 1).
 
+pub mod assign;
 pub mod ckmeans;
 pub mod islands;
 

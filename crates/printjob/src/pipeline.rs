@@ -102,11 +102,7 @@ pub struct PrintJob {
 
 /// The material (index into a set of `n`) of cluster `c` of `k`; see the module docs.
 pub fn material_of_cluster(c: usize, k: usize, n: usize) -> usize {
-    if k <= 1 {
-        return n - 1;
-    }
-    let rank = k - 1 - c; // 0 = most salient
-    (rank * (n - 1) + (k - 1) / 2) / (k - 1)
+    cluster::assign::softest_to_most_salient(c, k, n)
 }
 
 /// Plans a multi-material print of `mesh` from per-vertex `saliency` (the canonical vertex

@@ -25,6 +25,8 @@
 //! papercraft (section 7.1) the more it is handled, the sturdier the paper, so the most salient
 //! cluster gets the last (sturdiest) stock. With fewer clusters than materials the choice is
 //! spread evenly over the list (both ends always used); more clusters than materials is an error.
+//! The rule is `cluster::assign`, the same one `tactile print` and `tactile papercraft` use, so
+//! the report names the materials the print and the nets really get.
 
 use crate::ReportError;
 use serde::Deserialize;
@@ -165,24 +167,10 @@ impl MaterialSet {
                 set: self.name.clone(),
             });
         }
-        let spread = |r: usize| {
-            if k <= 1 {
-                0
-            } else {
-                ((r * (m - 1)) as f64 / (k - 1) as f64).round() as usize
-            }
-        };
         Ok((0..k)
             .map(|c| match self.kind {
-                // Rank 0 = most salient gets the softest.
-                MaterialKind::Print => spread(k - 1 - c),
-                MaterialKind::Paper => {
-                    if k <= 1 {
-                        m - 1
-                    } else {
-                        spread(c)
-                    }
-                }
+                MaterialKind::Print => cluster::assign::softest_to_most_salient(c, k, m),
+                MaterialKind::Paper => cluster::assign::sturdiest_to_most_salient(c, k, m),
             })
             .collect())
     }
@@ -236,6 +224,22 @@ density_g_cm3 = 1.24
         assert_eq!(s.name, "paper");
         assert_eq!(s.assign(3).unwrap(), vec![0, 1, 2]);
         assert_eq!(s.assign(2).unwrap(), vec![0, 2]);
+    }
+
+    /// The report once had its own copy of the assignment and, with one cluster, named the
+    /// softest material (the print uses the hardest) and the sturdiest stock (the nets use the
+    /// middle one).
+    #[test]
+    fn one_cluster_gets_what_the_print_and_the_nets_use() {
+        let print = parse_materials(PRINT, "x").unwrap();
+        let n = print.items.len();
+        assert_eq!(print.assign(1).unwrap(), vec![n - 1]);
+        let paper = parse_materials(
+            "[[stock]]\nname = \"a\"\n[[stock]]\nname = \"b\"\n[[stock]]\nname = \"c\"\n[[stock]]\nname = \"d\"\n",
+            "x",
+        )
+        .unwrap();
+        assert_eq!(paper.assign(1).unwrap(), vec![2]);
     }
 
     #[test]

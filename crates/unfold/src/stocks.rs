@@ -127,11 +127,8 @@ pub fn assign_stocks(clusters: usize, stocks: usize) -> Result<Vec<usize>, Stock
     if clusters > stocks {
         return Err(StockError::TooManyClusters { clusters, stocks });
     }
-    if clusters == 1 {
-        return Ok(vec![stocks / 2]);
-    }
     Ok((0..clusters)
-        .map(|c| ((c * (stocks - 1)) as f64 / (clusters - 1) as f64).round() as usize)
+        .map(|c| cluster::assign::sturdiest_to_most_salient(c, clusters, stocks))
         .collect())
 }
 
