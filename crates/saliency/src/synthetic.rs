@@ -11,7 +11,6 @@ use mesh::Mesh;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rankings::Relation;
-use std::collections::HashMap;
 
 /// A closed box of `size` mm along every axis, centred at the origin, each face an
 /// `n` x `n` grid of quads (two triangles each), outward winding.
