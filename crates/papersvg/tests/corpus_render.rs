@@ -9,18 +9,9 @@
 
 use mesh::{Mesh, Units};
 use simplify::{SimplifyOptions, Target, simplify_mesh};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 use unfold::{PapercraftOptions, Scale, default_stocks, papercraft};
-
-fn meshes_dir() -> Option<PathBuf> {
-    let dir = std::env::var_os("TACTILE_SHARED_MESHES")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/meshes")
-        });
-    dir.is_dir().then_some(dir)
-}
 
 fn load(path: &Path) -> Mesh {
     let bytes = std::fs::read(path).unwrap();
@@ -42,7 +33,7 @@ fn png_size(bytes: &[u8]) -> (u32, u32) {
 
 #[test]
 fn every_page_of_the_shared_meshes_nets_renders_with_rsvg_convert() {
-    let Some(dir) = meshes_dir() else {
+    let Some(dir) = testmeshes::shared::shared_meshes_dir() else {
         eprintln!("note: shared meshes not found (set TACTILE_SHARED_MESHES); skipping");
         return;
     };
@@ -55,17 +46,7 @@ fn every_page_of_the_shared_meshes_nets_renders_with_rsvg_convert() {
         return;
     }
     let tmp = tempfile::tempdir().unwrap();
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap()
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| {
-            matches!(
-                p.extension().and_then(|e| e.to_str()),
-                Some("obj" | "stl" | "ply" | "off")
-            )
-        })
-        .collect();
-    files.sort();
+    let files = testmeshes::shared::mesh_files(&dir);
     assert!(!files.is_empty());
     let mut pages = 0;
     for f in files {

@@ -26,15 +26,11 @@ fn materials(n: usize) -> MaterialSet {
 }
 
 fn shared_dir() -> Option<PathBuf> {
-    let dir = std::env::var_os("TACTILE_SHARED_MESHES")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/meshes"));
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        eprintln!("note: no shared meshes at {}; skipping them", dir.display());
-        None
+    let dir = testmeshes::shared::shared_meshes_dir();
+    if dir.is_none() {
+        eprintln!("note: no shared meshes (set TACTILE_SHARED_MESHES); skipping them");
     }
+    dir
 }
 
 /// Loads a shared mesh in mm (ContactDB and YCB files are in metres).

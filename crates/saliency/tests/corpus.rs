@@ -6,20 +6,10 @@
 use progress::Silent;
 use saliency::network::{DEFAULT_SIZES, Network};
 use saliency::{InferOptions, Model, vertex_saliency};
-use std::path::PathBuf;
-
-fn corpus() -> Option<PathBuf> {
-    let dir = std::env::var_os("TACTILE_SHARED_MESHES")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/meshes")
-        });
-    dir.is_dir().then_some(dir)
-}
 
 #[test]
 fn every_shared_mesh_gets_finite_saliency_and_confidence() {
-    let Some(dir) = corpus() else {
+    let Some(dir) = testmeshes::shared::shared_meshes_dir() else {
         eprintln!("note: no shared meshes found (set TACTILE_SHARED_MESHES); corpus test skipped");
         return;
     };
@@ -31,17 +21,7 @@ fn every_shared_mesh_gets_finite_saliency_and_confidence() {
         &Default::default(),
         None,
     );
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap()
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| {
-            matches!(
-                p.extension().and_then(|e| e.to_str()),
-                Some("obj" | "stl" | "ply" | "off")
-            )
-        })
-        .collect();
-    files.sort();
+    let files = testmeshes::shared::mesh_files(&dir);
     assert!(!files.is_empty());
     for f in files {
         let bytes = std::fs::read(&f).unwrap();

@@ -7,7 +7,9 @@
 //! plus a shaft" look like and what the voxelizer must tolerate.
 //!
 //! This crate is a stop-gap fixture library; the `shapes` crate (a later issue) generates the
-//! project's real example objects.
+//! project's real example objects. [`shared`] finds the shared real meshes for corpus tests.
+
+pub mod shared;
 
 use glam::{Mat3, Vec3};
 use mesh::Mesh;

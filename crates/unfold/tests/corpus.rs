@@ -8,24 +8,14 @@
 //! - every cut edge has exactly one tab, and both of its sides carry the same number;
 //! - every piece lies inside its page's printable area.
 //!
-//! The meshes are research-only fixtures read from `TACTILE_SHARED_MESHES` (default
-//! `<repo>/../shared/meshes`); the test prints a note and passes when they are absent.
+//! The meshes are research-only fixtures found by `testmeshes::shared` (`TACTILE_SHARED_MESHES`,
+//! default `<repo>/../shared/meshes`); the test prints a note and passes when they are absent.
 
 use glam::DVec2;
 use mesh::{Mesh, Units};
 use simplify::{SimplifyOptions, Target, simplify_mesh};
 use std::collections::HashMap;
-use std::path::PathBuf;
 use unfold::{Papercraft, PapercraftOptions, PieceKind, Role, Scale, default_stocks, papercraft};
-
-fn meshes_dir() -> Option<PathBuf> {
-    let dir = std::env::var_os("TACTILE_SHARED_MESHES")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/meshes")
-        });
-    dir.is_dir().then_some(dir)
-}
 
 fn load(path: &std::path::Path) -> Mesh {
     let bytes = std::fs::read(path).unwrap();
@@ -315,21 +305,11 @@ fn check(name: &str, m: &Mesh, faces: usize) -> Option<String> {
 
 #[test]
 fn nets_of_the_shared_meshes_obey_the_laws() {
-    let Some(dir) = meshes_dir() else {
+    let Some(dir) = testmeshes::shared::shared_meshes_dir() else {
         eprintln!("note: shared meshes not found (set TACTILE_SHARED_MESHES); skipping");
         return;
     };
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap()
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| {
-            matches!(
-                p.extension().and_then(|e| e.to_str()),
-                Some("obj" | "stl" | "ply" | "off")
-            )
-        })
-        .collect();
-    files.sort();
+    let files = testmeshes::shared::mesh_files(&dir);
     assert!(!files.is_empty());
     for f in files {
         let m = load(&f);
