@@ -11,6 +11,7 @@ use crate::metrics::{ErrorCount, pairwise_error};
 use crate::splits::{Split, assign_folds};
 use progress::Progress;
 use rankings::Pair;
+use rayon::prelude::*;
 use std::collections::BTreeMap;
 
 /// Per-vertex saliency from a trained model.
@@ -80,6 +81,12 @@ pub struct CvResult {
 /// Cross-validates `ranker` over `pairs` (meshes `0..families.len()`, `families[m]` naming each
 /// mesh's object family). `search` (default: `ranker`) fits the inner-fold models that choose C,
 /// so a method can search with cheaper settings than its final fits.
+///
+/// The fits are independent, so they run side by side in two stages: every inner fit of every
+/// outer fold at once, then every outer fold's final fit. Each fit depends only on its pairs, C
+/// and seed (and a fit's own training gives the same bytes on any number of threads), so the
+/// result is the same as one fit after another; running whole fits on the cores beats splitting
+/// each small batch between them.
 pub fn cross_validate(
     ranker: &dyn Ranker,
     search: Option<&dyn Ranker>,
@@ -104,45 +111,52 @@ pub fn cross_validate(
         &format!("{} {:?}", ranker.name(), options.split).to_lowercase(),
         (options.folds * (inner_runs + 1)) as u64,
     );
+    let outer: Vec<OuterFold> = (0..options.folds as u32)
+        .filter_map(|k| {
+            let (test, train) = split_off(pairs.iter(), &fold, k);
+            let seed = options.seed.wrapping_mul(1000).wrapping_add(k as u64);
+            (!test.is_empty() && !train.is_empty()).then_some(OuterFold {
+                k,
+                train,
+                test,
+                seed,
+            })
+        })
+        .collect();
+    let searcher = search.unwrap_or(ranker);
+    let chosen: Vec<Chosen> = choose_c_all(searcher, &outer, options, progress)?;
+    let finals: Vec<Result<ErrorCountsOfFold, String>> = outer
+        .par_iter()
+        .zip(&chosen)
+        .map(|(o, chosen)| {
+            let test = &o.test;
+            let model = ranker.fit(&o.train, chosen.c, o.seed, &vertices_of(test))?;
+            progress.advance(1);
+            let score = |m: u32, v: u32| model.score(m, v);
+            let each: Vec<ErrorCount> = test.iter().map(|p| pairwise_error(&[p], &score)).collect();
+            Ok(ErrorCountsOfFold {
+                all: pairwise_error(test, &score),
+                each,
+            })
+        })
+        .collect();
     let mut per_family: BTreeMap<String, ErrorCount> = BTreeMap::new();
     let mut overall = ErrorCount::default();
     let mut folds = Vec::new();
-    for k in 0..options.folds as u32 {
-        let train: Vec<&Pair> = pairs
-            .iter()
-            .zip(&fold)
-            .filter(|(_, f)| **f != k)
-            .map(|(p, _)| p)
-            .collect();
-        let test: Vec<&Pair> = pairs
-            .iter()
-            .zip(&fold)
-            .filter(|(_, f)| **f == k)
-            .map(|(p, _)| p)
-            .collect();
-        if test.is_empty() || train.is_empty() {
-            continue;
-        }
-        let seed = options.seed.wrapping_mul(1000).wrapping_add(k as u64);
-        let (chosen_c, inner_error) =
-            choose_c(search.unwrap_or(ranker), &train, options, seed, progress)?;
-        let model = ranker.fit(&train, chosen_c, seed, &vertices_of(&test))?;
-        progress.advance(1);
-        let score = |m: u32, v: u32| model.score(m, v);
-        let e = pairwise_error(&test, &score);
-        overall.add(e);
-        for p in &test {
-            let fam = families[p.mesh as usize].clone();
+    for ((o, chosen), result) in outer.iter().zip(chosen).zip(finals) {
+        let result = result?;
+        overall.add(result.all);
+        for (p, e) in o.test.iter().zip(result.each) {
             per_family
-                .entry(fam)
+                .entry(families[p.mesh as usize].clone())
                 .or_default()
-                .add(pairwise_error(&[p], &score));
+                .add(e);
         }
         folds.push(FoldResult {
-            fold: k as usize,
-            chosen_c,
-            inner_error,
-            test: e,
+            fold: o.k as usize,
+            chosen_c: chosen.c,
+            inner_error: chosen.inner_error,
+            test: result.all,
         });
     }
     progress.finish();
@@ -153,6 +167,44 @@ pub fn cross_validate(
         per_family,
         overall,
     })
+}
+
+/// An outer fold: its number, training and held-out pairs, and training seed.
+struct OuterFold<'a> {
+    k: u32,
+    train: Vec<&'a Pair>,
+    test: Vec<&'a Pair>,
+    seed: u64,
+}
+
+/// The C chosen for an outer fold and the inner error (percent) of every C tried.
+struct Chosen {
+    c: f64,
+    inner_error: Vec<(f64, f64)>,
+}
+
+/// The items whose fold is `k`, and the others, each in their order.
+fn split_off<'a, T: 'a>(
+    items: impl Iterator<Item = &'a T>,
+    fold: &[u32],
+    k: u32,
+) -> (Vec<&'a T>, Vec<&'a T>) {
+    let mut inside = Vec::new();
+    let mut outside = Vec::new();
+    for (item, &f) in items.zip(fold) {
+        if f == k {
+            inside.push(item);
+        } else {
+            outside.push(item);
+        }
+    }
+    (inside, outside)
+}
+
+/// A fold's test error, overall and per held-out pair.
+struct ErrorCountsOfFold {
+    all: ErrorCount,
+    each: Vec<ErrorCount>,
 }
 
 /// The distinct (mesh, vertex) keys of some pairs.
@@ -166,53 +218,84 @@ fn vertices_of(pairs: &[&Pair]) -> Vec<(u32, u32)> {
     v
 }
 
-fn choose_c(
+/// Chooses C for every outer fold: all inner fits (folds x grid x inner folds) run side by side.
+/// Returns per fold the chosen C (the lowest inner error, the smaller C on a tie) and the inner
+/// error of every C tried.
+fn choose_c_all(
     ranker: &dyn Ranker,
-    train: &[&Pair],
+    outer: &[OuterFold],
     options: &CvOptions,
-    seed: u64,
     progress: &dyn Progress,
-) -> Result<(f64, Vec<(f64, f64)>), String> {
+) -> Result<Vec<Chosen>, String> {
     if options.c_grid.len() <= 1 {
-        return Ok((
-            options.c_grid.first().copied().unwrap_or(1000.0),
-            Vec::new(),
-        ));
+        let c = options.c_grid.first().copied().unwrap_or(1000.0);
+        return Ok(outer
+            .iter()
+            .map(|_| Chosen {
+                c,
+                inner_error: Vec::new(),
+            })
+            .collect());
     }
-    let owned: Vec<Pair> = train.iter().map(|p| **p).collect();
-    let inner = assign_folds(
-        &owned,
-        0,
-        options.inner_folds,
-        Split::Comparison,
-        seed ^ 0x5eed,
-    );
-    let mut errors = Vec::new();
-    for &c in &options.c_grid {
-        let mut e = ErrorCount::default();
-        for j in 0..options.inner_folds as u32 {
-            let fit: Vec<&Pair> = train
-                .iter()
-                .zip(&inner)
-                .filter(|(_, f)| **f != j)
-                .map(|(p, _)| *p)
-                .collect();
-            let val: Vec<&Pair> = train
-                .iter()
-                .zip(&inner)
-                .filter(|(_, f)| **f == j)
-                .map(|(p, _)| *p)
-                .collect();
+    // Each outer fold's inner split of its training pairs.
+    let inner: Vec<Vec<u32>> = outer
+        .iter()
+        .map(|o| {
+            let owned: Vec<Pair> = o.train.iter().map(|p| **p).collect();
+            assign_folds(
+                &owned,
+                0,
+                options.inner_folds,
+                Split::Comparison,
+                o.seed ^ 0x5eed,
+            )
+        })
+        .collect();
+    let jobs: Vec<(usize, usize, u32)> = (0..outer.len())
+        .flat_map(|o| {
+            (0..options.c_grid.len())
+                .flat_map(move |c| (0..options.inner_folds as u32).map(move |j| (o, c, j)))
+        })
+        .collect();
+    let errors: Vec<Result<ErrorCount, String>> = jobs
+        .par_iter()
+        .map(|&(o, ci, j)| {
+            let (val, fit) = split_off(outer[o].train.iter().copied(), &inner[o], j);
+            let seed = outer[o].seed;
+            let mut e = ErrorCount::default();
             if !fit.is_empty() && !val.is_empty() {
-                let m = ranker.fit(&fit, c, seed.wrapping_add(j as u64), &vertices_of(&val))?;
+                let m = ranker.fit(
+                    &fit,
+                    options.c_grid[ci],
+                    seed.wrapping_add(j as u64),
+                    &vertices_of(&val),
+                )?;
                 e.add(pairwise_error(&val, &|mm, v| m.score(mm, v)));
             }
             progress.advance(1);
-        }
-        errors.push((c, e.percent()));
+            Ok(e)
+        })
+        .collect();
+    let mut sums = vec![vec![ErrorCount::default(); options.c_grid.len()]; outer.len()];
+    for (&(o, ci, _), e) in jobs.iter().zip(errors) {
+        sums[o][ci].add(e?);
     }
-    let best = errors
-        .iter()
-        .fold(errors[0], |b, &x| if x.1 < b.1 { x } else { b });
-    Ok((best.0, errors))
+    Ok(sums
+        .into_iter()
+        .map(|per_c| {
+            let errors: Vec<(f64, f64)> = options
+                .c_grid
+                .iter()
+                .zip(per_c)
+                .map(|(&c, e)| (c, e.percent()))
+                .collect();
+            let best = errors
+                .iter()
+                .fold(errors[0], |b, &x| if x.1 < b.1 { x } else { b });
+            Chosen {
+                c: best.0,
+                inner_error: errors,
+            }
+        })
+        .collect())
 }

@@ -40,8 +40,8 @@ fn ellipsoid(len: f32, r: f32, n: usize) -> Mesh {
     m
 }
 
-#[test]
-fn ranksvm_learns_ends_above_middles_and_reports_a_table() {
+/// Six ellipsoids in two families and 600 comparisons whose rule is "nearer an end is more".
+fn ends_above_middles() -> (Vec<Mesh>, Vec<String>, Vec<Pair>) {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
     let meshes: Vec<Mesh> = (0..6)
         .map(|i| ellipsoid(40.0 + 8.0 * i as f32, 10.0 + i as f32, 16))
@@ -84,6 +84,12 @@ fn ranksvm_learns_ends_above_middles_and_reports_a_table() {
             line: pairs.len() as u32 + 1,
         });
     }
+    (meshes, families, pairs)
+}
+
+#[test]
+fn ranksvm_learns_ends_above_middles_and_reports_a_table() {
+    let (meshes, families, pairs) = ends_above_middles();
     let ranker =
         eval::linear::LinearRanker::new(&meshes, &pairs, descriptors::FeatureOptions::default());
     let options = eval::cv::CvOptions {
@@ -128,4 +134,39 @@ fn ranksvm_learns_ends_above_middles_and_reports_a_table() {
     assert!(s[end] > s[middle]);
     let back = ranksvm::LinearModel::from_json(&model.to_json()).unwrap();
     assert_eq!(back, model);
+}
+
+/// The folds' fits run side by side (eval::cv): the result must not depend on how many threads
+/// run them, or the Table 1 numbers would change from machine to machine.
+#[test]
+fn cross_validation_is_the_same_on_one_thread_and_on_several() {
+    let (meshes, families, pairs) = ends_above_middles();
+    let ranker =
+        eval::linear::LinearRanker::new(&meshes, &pairs, descriptors::FeatureOptions::default());
+    let options = eval::cv::CvOptions {
+        c_grid: vec![0.1, 1.0, 100.0],
+        inner_folds: 3,
+        ..Default::default()
+    };
+    let run = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| {
+                eval::cv::cross_validate(
+                    &ranker,
+                    None,
+                    &pairs,
+                    &families,
+                    &options,
+                    &progress::Silent,
+                )
+                .unwrap()
+            })
+    };
+    let one = run(1);
+    assert_eq!(one.folds.len(), 5);
+    assert!(one.folds.iter().all(|f| f.inner_error.len() == 3));
+    assert_eq!(one, run(3));
 }

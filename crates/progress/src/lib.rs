@@ -25,3 +25,17 @@ impl Progress for Silent {
     fn advance(&self, _: u64) {}
     fn finish(&self) {}
 }
+
+/// One stage shared by several jobs running side by side: forwards their steps to `0` and
+/// ignores their own starts, messages and finishes (the caller starts and finishes the stage
+/// with the jobs' total).
+#[derive(Clone, Copy)]
+pub struct StepsOnly<'a>(pub &'a dyn Progress);
+
+impl Progress for StepsOnly<'_> {
+    fn start(&self, _: &str, _: u64) {}
+    fn advance(&self, n: u64) {
+        self.0.advance(n);
+    }
+    fn finish(&self) {}
+}

@@ -79,8 +79,10 @@ pub struct Args {
     /// uses --passes): 7 C values x 5 inner folds per fold at full length would take hours.
     #[arg(long, default_value_t = 10)]
     pub search_passes: u32,
-    /// Patch pairs per comparison per pass in the inner-fold fits.
-    #[arg(long, default_value_t = 2)]
+    /// Patch pairs per comparison per pass in the inner-fold fits: with 10 passes, ten view
+    /// pairs of each comparison, enough to tell the C values apart (on the default data their
+    /// inner errors differ by points below C = 1 and by tenths above).
+    #[arg(long, default_value_t = 1)]
     pub search_view_pairs: u32,
     /// Seed of the fold assignment (training seeds derive from it and --seed).
     #[arg(long, default_value_t = 1)]
@@ -262,31 +264,61 @@ fn run_cv(rankings: &Path, folds: usize, args: &Args, ui: &Ui) -> Result<()> {
         args.c_grid,
         args.inner_folds
     );
-    let mut all = Vec::new();
+    // Every (split, method) cross-validation runs side by side under one progress stage: their
+    // fits are independent, and whole fits on the cores use them better than one fit at a time
+    // (see eval::cv). RankSVM comes first in each table: the paper's column order.
+    let deep_search = deep.as_ref().map(eval::deep::SearchView);
     let t0 = std::time::Instant::now();
+    let jobs: Vec<(Split, &dyn Ranker, Option<&dyn Ranker>)> = {
+        let mut jobs: Vec<(Split, &dyn Ranker, Option<&dyn Ranker>)> = Vec::new();
+        for &split in &splits {
+            if let Some(l) = &linear {
+                jobs.push((split, l, None));
+            }
+            if let Some(d) = &deep_search {
+                jobs.push((split, d.0, Some(d as &dyn Ranker)));
+            }
+        }
+        jobs
+    };
+    let inner_runs = if args.c_grid.len() > 1 {
+        args.c_grid.len() * args.inner_folds
+    } else {
+        0
+    };
+    let steps = (jobs.len() * folds * (inner_runs + 1)) as u64;
+    let stage = if jobs.len() == 1 {
+        "cross-validation".to_string()
+    } else {
+        format!("{} cross-validations", jobs.len())
+    };
+    progress::Progress::start(&bar, &stage, steps);
+    let shared = progress::StepsOnly(&bar);
+    use rayon::prelude::*;
+    let done: Vec<Result<CvResult, String>> = jobs
+        .par_iter()
+        .map(|&(split, ranker, search)| {
+            let options = CvOptions {
+                folds,
+                inner_folds: args.inner_folds,
+                c_grid: args.c_grid.clone(),
+                split,
+                seed: args.fold_seed,
+            };
+            cross_validate(ranker, search, pairs, &fam, &options, &shared)
+        })
+        .collect();
+    progress::Progress::finish(&bar);
+    // The jobs are split by split, the same methods in each.
+    let per_split = jobs.len() / splits.len().max(1);
+    let mut all = Vec::new();
+    let mut done = done.into_iter();
     for &split in &splits {
-        let options = CvOptions {
-            folds,
-            inner_folds: args.inner_folds,
-            c_grid: args.c_grid.clone(),
-            split,
-            seed: args.fold_seed,
-        };
-        let mut results = Vec::new();
-        // RankSVM first: the table's column order follows the paper's.
-        if let Some(l) = &linear {
-            results.push(
-                cross_validate(l, None, pairs, &fam, &options, &bar)
-                    .map_err(|e| anyhow::anyhow!(e))?,
-            );
-        }
-        if let Some(d) = &deep {
-            let search = eval::deep::SearchView(d);
-            results.push(
-                cross_validate(d, Some(&search as &dyn Ranker), pairs, &fam, &options, &bar)
-                    .map_err(|e| anyhow::anyhow!(e))?,
-            );
-        }
+        let results: Vec<CvResult> = done
+            .by_ref()
+            .take(per_split)
+            .collect::<Result<_, String>>()
+            .map_err(|e| anyhow::anyhow!(e))?;
         let table = Table::from_results(&results);
         markdown.push_str(&table.markdown());
         markdown.push('\n');
