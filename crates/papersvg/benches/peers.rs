@@ -51,26 +51,39 @@ fn main() {
         };
         let svg = papersvg::SvgOptions::default();
         let mut best = f64::INFINITY;
+        let mut best_svg = f64::INFINITY;
         let mut last = None;
         for _ in 0..reps {
             let t = Instant::now();
             let net = papercraft(&mesh, None, &stocks, &options, &progress::Silent)
                 .unwrap_or_else(|e| panic!("{path}: {e}"));
+            let drawn = t.elapsed().as_secs_f64();
             let mut written = 0;
             for page in &net.drawing.pages {
                 let mut out = Vec::new();
                 papersvg::write_page(&mut out, page, &title, &svg).expect("writing to memory");
                 written += out.len();
             }
-            best = best.min(t.elapsed().as_secs_f64());
-            last = Some((net.report, written));
+            let all = t.elapsed().as_secs_f64();
+            if all < best {
+                best = all;
+                best_svg = all - drawn;
+            }
+            last = Some((net.report, net.stage_ms, written));
         }
-        let (r, written) = last.expect("at least one run");
+        let (r, stage_ms, written) = last.expect("at least one run");
+        // Where the time goes (of the last run): each stage's end, ms since the start.
+        let stages: Vec<String> = stage_ms
+            .iter()
+            .map(|(name, ms)| format!("\"{name}\": {ms:.2}"))
+            .collect();
         println!(
-            "{{\"mesh\": {:?}, \"faces\": {}, \"seconds\": {}, \"islands\": {}, \"pages\": {}, \"svg_bytes\": {}, \"reps\": {}}}",
+            "{{\"mesh\": {:?}, \"faces\": {}, \"seconds\": {}, \"svg_seconds\": {}, \"stages_ms\": {{{}}}, \"islands\": {}, \"pages\": {}, \"svg_bytes\": {}, \"reps\": {}}}",
             path,
             mesh.faces.len(),
             best,
+            best_svg,
+            stages.join(", "),
             r.islands,
             r.pages,
             written,

@@ -3,10 +3,12 @@
 //! A number sits along its edge, its baseline parallel to the edge and a small gap from it,
 //! inside the face (or on the tab when that side has one), reading with its top away from the
 //! edge. Its size is the largest up to the requested one whose text box (digit width 0.62 em,
-//! cap height 0.72 em, the proportions of common sans-serif faces) fits the convex face or tab;
-//! below the minimum size the minimum is used anyway, centred on the edge. Numbers that read as
-//! another number upside down (6, 9, 66, 89, ...) get a trailing dot. Island ids are letters
-//! (A..Z, AA..), centred in the island's face with the largest incircle.
+//! cap height 0.72 em, the proportions of common sans-serif faces) fits the convex face or tab
+//! and keeps clear of the labels already on the page ([`LabelSpace`]): it slides along its side
+//! and shrinks, down to the minimum size, to find room ([`place_along_side`]); on a face too small
+//! even at the minimum it may reach out of its face, still along its side, to where no other label
+//! is. Numbers that read as another number upside down (6, 9, 66, 89, ...) get a trailing dot.
+//! Island ids are letters (A..Z, AA..), centred in the island's face with the largest incircle.
 
 use glam::DVec2;
 
@@ -83,7 +85,8 @@ pub fn band(s: f64) -> f64 {
 }
 
 /// Places `chars` characters along the side from `o` in direction `u` (unit), inside convex
-/// `poly` (which lies to the left of the side), at most `max` and at least `min` mm.
+/// `poly` (which lies to the left of the side), at most `max` and at least `min` mm: the first
+/// candidate of [`place_along_side`], with nothing else on the paper to avoid.
 pub fn along_side(
     poly: &[DVec2],
     o: DVec2,
@@ -93,34 +96,306 @@ pub fn along_side(
     max: f64,
     min: f64,
 ) -> Placed {
+    place_along_side(poly, o, u, length, chars, max, min, |_| true, |_, _| 0)
+}
+
+/// Tries the places a number can take along its side, best first, and returns the first that
+/// `accept` takes (for example: whose box collides with no label placed before it).
+///
+/// Candidates: for each size from `max` down to `min` (steps of 10%) whose text box fits inside
+/// `poly`, the position nearest the middle of the side, then the other positions the box can
+/// slide to along the side, nearest the middle first. Then, at `min`, positions along the side
+/// where the box reaches out of `poly` (a face too small for any number): the middle, then
+/// towards either end, then the same up to three cap heights further from the side: the first
+/// of those for which `crowding` (how many labels it would overlap or come near; it may stop
+/// counting at the bound it is given, the least so far) is 0, else the one for which it is least.
+#[allow(clippy::too_many_arguments)]
+pub fn place_along_side(
+    poly: &[DVec2],
+    o: DVec2,
+    u: DVec2,
+    length: f64,
+    chars: usize,
+    max: f64,
+    min: f64,
+    mut accept: impl FnMut(&Placed) -> bool,
+    mut crowding: impl FnMut(&Placed, usize) -> usize,
+) -> Placed {
     let v = u.perp();
-    let local: Vec<DVec2> = poly
-        .iter()
-        .map(|&p| DVec2::new((p - o).dot(u), (p - o).dot(v)))
-        .collect();
+    let mut local = [DVec2::ZERO; 8];
+    let n = poly.len().min(8);
+    for (l, &p) in local.iter_mut().zip(&poly[..n]) {
+        *l = DVec2::new((p - o).dot(u), (p - o).dot(v));
+    }
+    let local = &local[..n];
     let gap = |s: f64| 0.25 + 0.12 * s;
+    let mid = 0.5 * length;
+    let at = |x: f64, s: f64| Placed {
+        at: o + x * u + gap(s) * v,
+        dir: u,
+        size: s,
+    };
     let mut s = max;
     while s >= min {
         let (w, y0) = (DIGIT_WIDTH * s * chars as f64, gap(s));
         let y1 = y0 + CAP_HEIGHT * s;
-        if let (Some(a), Some(b)) = (slice(&local, y0), slice(&local, y1)) {
+        if let (Some(a), Some(b)) = (slice(local, y0), slice(local, y1)) {
             let (lo, hi) = (a.0.max(b.0), a.1.min(b.1));
             if hi - lo >= w {
-                let cx = (0.5 * length).clamp(lo + 0.5 * w, hi - 0.5 * w);
-                return Placed {
-                    at: o + cx * u + y0 * v,
-                    dir: u,
-                    size: s,
-                };
+                let (first, last) = (lo + 0.5 * w, hi - 0.5 * w);
+                let centre = mid.clamp(first, last);
+                let p = at(centre, s);
+                if accept(&p) {
+                    return p;
+                }
+                // Slide along the side in steps of a third of the box (or a twelfth of the room,
+                // on long sides), nearest the middle first.
+                let step = (w / 3.0).max((last - first) / 12.0).max(1e-3);
+                let mut k = 1;
+                loop {
+                    let (l, r) = (centre - k as f64 * step, centre + k as f64 * step);
+                    if l < first && r > last {
+                        break;
+                    }
+                    for x in [l, r] {
+                        if (first..=last).contains(&x) {
+                            let p = at(x, s);
+                            if accept(&p) {
+                                return p;
+                            }
+                        }
+                    }
+                    k += 1;
+                }
             }
         }
         s *= 0.9;
     }
-    Placed {
-        at: o + 0.5 * length * u + gap(min) * v,
-        dir: u,
-        size: min,
+    // Too small a face: along the side, then a little deeper in (still parallel to the side,
+    // so it reads as this side's number).
+    let crowded = || {
+        [0.0, 0.5, 1.0, 1.5, 2.0, 3.0]
+            .into_iter()
+            .flat_map(move |deeper| {
+                [0.5, 0.4, 0.6, 0.3, 0.7, 0.2, 0.8, 0.1, 0.9, 0.0, 1.0]
+                    .into_iter()
+                    .map(move |t| {
+                        let mut p = at(t * length, min);
+                        p.at += deeper * CAP_HEIGHT * min * v;
+                        p
+                    })
+            })
+    };
+    // The first that comes near no label, else the one near the fewest (the first of those).
+    let mut best = (usize::MAX, at(mid, min));
+    for p in crowded() {
+        let n = crowding(&p, best.0);
+        if n == 0 {
+            return p;
+        }
+        if n < best.0 {
+            best = (n, p);
+        }
     }
+    best.1
+}
+
+/// The corners of a placed number's text box (`chars` characters): along the side from the
+/// baseline, up to the cap height on the side's inner side.
+pub fn number_box(p: &Placed, chars: usize) -> [DVec2; 4] {
+    let w = DIGIT_WIDTH * p.size * chars as f64;
+    let up = p.dir.perp() * (CAP_HEIGHT * p.size);
+    let a = p.at - 0.5 * w * p.dir;
+    let b = p.at + 0.5 * w * p.dir;
+    [a, b, b + up, a + up]
+}
+
+/// Labels already on the paper of one island, to keep new ones clear of them: text boxes
+/// (convex quadrilaterals) and discs (island ids, which fit a disc whatever their turn), in a
+/// uniform grid of 4 mm cells.
+#[derive(Default)]
+pub struct LabelSpace {
+    /// Each box's corners and bounds.
+    boxes: Vec<([DVec2; 4], DVec2, DVec2)>,
+    discs: Vec<(DVec2, f64)>,
+    cells: crate::overlap::FastMap<(i32, i32), Vec<u32>>,
+}
+
+const CELL_MM: f64 = 4.0;
+/// Clearance between two labels, mm.
+const CLEAR_MM: f64 = 0.15;
+
+fn cell_range(lo: DVec2, hi: DVec2) -> (i32, i32, i32, i32) {
+    (
+        (lo.x / CELL_MM).floor() as i32,
+        (lo.y / CELL_MM).floor() as i32,
+        (hi.x / CELL_MM).floor() as i32,
+        (hi.y / CELL_MM).floor() as i32,
+    )
+}
+
+fn bounds(q: &[DVec2]) -> (DVec2, DVec2) {
+    q.iter().fold(
+        (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+        |(lo, hi), &p| (lo.min(p), hi.max(p)),
+    )
+}
+
+/// Whether rectangles `p` and `q` (corners in order) come closer than `clear` (separating axes:
+/// a rectangle's two side directions are all its axes).
+fn quads_meet(p: &[DVec2; 4], q: &[DVec2; 4], clear: f64) -> bool {
+    for poly in [p, q] {
+        for i in 0..2 {
+            let n = (poly[(i + 1) % 4] - poly[i]).perp().normalize_or_zero();
+            let (mut a0, mut a1, mut b0, mut b1) = (
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+            );
+            for x in p {
+                let d = x.dot(n);
+                a0 = a0.min(d);
+                a1 = a1.max(d);
+            }
+            for x in q {
+                let d = x.dot(n);
+                b0 = b0.min(d);
+                b1 = b1.max(d);
+            }
+            if a1 + clear <= b0 || b1 + clear <= a0 {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// Whether the disc (`c`, `r`) comes within `clear` of convex quadrilateral `q`.
+fn disc_meets_quad(c: DVec2, r: f64, q: &[DVec2; 4], clear: f64) -> bool {
+    let inside = (0..4).all(|i| (q[(i + 1) % 4] - q[i]).perp_dot(c - q[i]) >= 0.0)
+        || (0..4).all(|i| (q[(i + 1) % 4] - q[i]).perp_dot(c - q[i]) <= 0.0);
+    if inside {
+        return true;
+    }
+    (0..4).any(|i| {
+        let (a, b) = (q[i], q[(i + 1) % 4]);
+        let e = b - a;
+        let t = ((c - a).dot(e) / e.length_squared().max(1e-24)).clamp(0.0, 1.0);
+        (a + t * e).distance(c) < r + clear
+    })
+}
+
+impl LabelSpace {
+    /// The ids in the cells around `lo`..`hi` (an id may come more than once).
+    fn nearby(&self, lo: DVec2, hi: DVec2, out: &mut Vec<u32>) {
+        out.clear();
+        let (x0, y0, x1, y1) = cell_range(lo - CLEAR_MM, hi + CLEAR_MM);
+        for x in x0..=x1 {
+            for y in y0..=y1 {
+                if let Some(list) = self.cells.get(&(x, y)) {
+                    out.extend_from_slice(list);
+                }
+            }
+        }
+    }
+
+    /// Whether label `id` comes within `clear` of box `q` (bounds `lo`..`hi`).
+    fn meets_box(&self, id: u32, q: &[DVec2; 4], lo: DVec2, hi: DVec2, clear: f64) -> bool {
+        let id = id as usize;
+        if id < DISC {
+            let (b, blo, bhi) = &self.boxes[id];
+            let apart = blo.x > hi.x + clear
+                || blo.y > hi.y + clear
+                || bhi.x + clear < lo.x
+                || bhi.y + clear < lo.y;
+            !apart && quads_meet(q, b, clear)
+        } else {
+            let (c, r) = self.discs[id - DISC];
+            let apart = c.x - r > hi.x + clear
+                || c.y - r > hi.y + clear
+                || c.x + r + clear < lo.x
+                || c.y + r + clear < lo.y;
+            !apart && disc_meets_quad(c, r, q, clear)
+        }
+    }
+
+    fn insert(&mut self, lo: DVec2, hi: DVec2, id: u32) {
+        let (x0, y0, x1, y1) = cell_range(lo, hi);
+        for x in x0..=x1 {
+            for y in y0..=y1 {
+                self.cells.entry((x, y)).or_default().push(id);
+            }
+        }
+    }
+
+    /// Whether a text box `q` would keep clear of every label here.
+    pub fn box_is_free(&self, q: &[DVec2; 4], scratch: &mut Vec<u32>) -> bool {
+        let (lo, hi) = bounds(q);
+        self.nearby(lo, hi, scratch);
+        !scratch
+            .iter()
+            .any(|&id| self.meets_box(id, q, lo, hi, CLEAR_MM))
+    }
+
+    /// How crowded a text box `q` would be: the labels here it would overlap, times 2^16, plus
+    /// those it would come nearer than the clearance to. 0 when it keeps clear of all; counting
+    /// stops at `bound`.
+    pub fn box_crowding(&self, q: &[DVec2; 4], bound: usize, scratch: &mut Vec<u32>) -> usize {
+        let (lo, hi) = bounds(q);
+        self.nearby(lo, hi, scratch);
+        scratch.sort_unstable();
+        scratch.dedup();
+        let mut sum = 0;
+        for &id in scratch.iter() {
+            if self.meets_box(id, q, lo, hi, CLEAR_MM) {
+                sum += if self.meets_box(id, q, lo, hi, 0.0) {
+                    1 << 16
+                } else {
+                    1
+                };
+                if sum >= bound {
+                    break;
+                }
+            }
+        }
+        sum
+    }
+
+    /// Whether a disc would keep clear of every label here.
+    pub fn disc_is_free(&self, c: DVec2, r: f64, scratch: &mut Vec<u32>) -> bool {
+        self.nearby(c - r, c + r, scratch);
+        scratch.iter().all(|&id| {
+            let id = id as usize;
+            if id < DISC {
+                !disc_meets_quad(c, r, &self.boxes[id].0, CLEAR_MM)
+            } else {
+                let (d, s) = self.discs[id - DISC];
+                d.distance(c) >= r + s + CLEAR_MM
+            }
+        })
+    }
+
+    pub fn add_box(&mut self, q: [DVec2; 4]) {
+        let (lo, hi) = bounds(&q);
+        let id = self.boxes.len() as u32;
+        self.boxes.push((q, lo, hi));
+        self.insert(lo, hi, id);
+    }
+
+    pub fn add_disc(&mut self, c: DVec2, r: f64) {
+        let id = (DISC + self.discs.len()) as u32;
+        self.discs.push((c, r));
+        self.insert(c - r, c + r, id);
+    }
+}
+
+/// Ids at and above this are discs.
+const DISC: usize = 1 << 30;
+
+/// The radius of the disc a horizontal label of `chars` characters at `size` mm fits in.
+pub fn disc_radius(size: f64, chars: usize) -> f64 {
+    0.5 * size * ((DIGIT_WIDTH * chars as f64).powi(2) + CAP_HEIGHT * CAP_HEIGHT).sqrt()
 }
 
 /// Incentre and inradius of a triangle.

@@ -11,7 +11,10 @@ use crate::flatten::place_face;
 use crate::geom::Rigid;
 use crate::gluing::{NONE, glue};
 use crate::islands::{IslandOptions, grow_islands};
-use crate::labels::{along_side, edge_number_text, incircle, island_id, size_in_circle};
+use crate::labels::{
+    LabelSpace, along_side, disc_radius, edge_number_text, incircle, island_id, number_box,
+    place_along_side, size_in_circle,
+};
 use crate::layout::{PageSpec, best_orientation, layout};
 use crate::outline::cut_loops;
 use crate::split::{balanced_fold, cut_fold, fold_path};
@@ -241,6 +244,20 @@ pub struct Papercraft {
     /// merge, layout, drawing, legends, check), for benchmarks; not part of the report, which
     /// stays the same from run to run.
     pub stage_ms: Vec<(&'static str, f64)>,
+}
+
+/// An edge number waiting for its place: the text it fills, the face (index in its island) or
+/// tab it sits in, and its side (from `o` along `u`, `len` mm).
+struct NumberRequest {
+    text: usize,
+    face: Option<usize>,
+    poly: [DVec2; 4],
+    corners: usize,
+    o: DVec2,
+    u: DVec2,
+    len: f64,
+    chars: usize,
+    max: f64,
 }
 
 /// Each face's cluster, the number of clusters, and each cluster's saliency range.
@@ -612,6 +629,13 @@ pub fn papercraft(
             Role::Valley
         }
     };
+    let mut requests: Vec<NumberRequest> = Vec::new();
+    let mut spaces: Vec<LabelSpace> = drawing
+        .pages
+        .iter()
+        .map(|_| LabelSpace::default())
+        .collect();
+    let (mut scratch, mut scratch2) = (Vec::new(), Vec::new());
     for &i in &island_order {
         let isl = &net.islands[i];
         let m: Rigid = placements[i].motion;
@@ -663,7 +687,7 @@ pub fn papercraft(
                 let text = edge_number_text(number[&h.min(p)]);
                 let chars = text.len();
                 let len = (b - a).length();
-                let placed = if let Some(tab) = tab_of.get(&h) {
+                let request = if let Some(tab) = tab_of.get(&h) {
                     page_out.lines.push(Polyline {
                         role: Role::Tab,
                         points: tab.iter().map(|&q| tp(q)).collect(),
@@ -686,46 +710,84 @@ pub fn papercraft(
                     let tab_max = options.number_mm.min(
                         0.8 * (tab[3] - tab[0]).dot(u.perp()).abs() / crate::labels::CAP_HEIGHT,
                     );
-                    along_side(
-                        tab,
-                        b,
+                    NumberRequest {
+                        text: page_out.texts.len(),
+                        face: None,
+                        poly: *tab,
+                        corners: 4,
+                        o: b,
                         u,
                         len,
                         chars,
-                        tab_max.max(options.min_number_mm),
-                        options.min_number_mm,
-                    )
+                        max: tab_max.max(options.min_number_mm),
+                    }
                 } else {
-                    let u = (b - a) / len.max(1e-12);
-                    along_side(
-                        &t,
-                        a,
-                        u,
+                    NumberRequest {
+                        text: page_out.texts.len(),
+                        face: Some(k),
+                        poly: [t[0], t[1], t[2], t[2]],
+                        corners: 3,
+                        o: a,
+                        u: (b - a) / len.max(1e-12),
                         len,
                         chars,
-                        options.number_mm,
-                        options.min_number_mm,
-                    )
+                        max: options.number_mm,
+                    }
                 };
-                smallest_number =
-                    Some(smallest_number.map_or(placed.size, |s: f64| s.min(placed.size)));
-                if !tab_of.contains_key(&h) {
-                    number_band[k] =
-                        number_band[k].max(crate::labels::band(placed.size) + 0.2 * placed.size);
-                }
+                requests.push(request);
+                // Placed below, once every number of the island is known.
                 page_out.texts.push(Text {
                     role: Role::Number,
                     text,
-                    at: tp(placed.at),
-                    angle_deg: page_angle(m.rotate(placed.dir)),
-                    size_mm: placed.size,
+                    at: [0.0, 0.0],
+                    angle_deg: 0.0,
+                    size_mm: 0.0,
                     side: Some(h),
                 });
             }
         }
-        // Island id in the face with the largest incircle clear of the face's own edge numbers
-        // (the incircle less the band they take along the sides), so the two never collide.
-        let (centre, r) = isl
+        // Edge numbers clear of each other: the most cramped first (smallest size that fits its
+        // face or tab alone), each at the best place along its side whose box keeps clear of
+        // the numbers placed before it.
+        let min_mm = options.min_number_mm;
+        let alone: Vec<f64> = requests
+            .iter()
+            .map(|r| {
+                along_side(
+                    &r.poly[..r.corners],
+                    r.o,
+                    r.u,
+                    r.len,
+                    r.chars,
+                    r.max,
+                    min_mm,
+                )
+                .size
+            })
+            .collect();
+        let mut order: Vec<usize> = (0..requests.len()).collect();
+        order.sort_by(|&x, &y| alone[x].total_cmp(&alone[y]).then(x.cmp(&y)));
+        // Kept in page coordinates: labels of neighbouring islands must keep clear too.
+        let space = &mut spaces[pg];
+        let on_page = |q: [DVec2; 4]| {
+            q.map(|p| {
+                let x = tp(p);
+                DVec2::new(x[0], x[1])
+            })
+        };
+        // The band each face's own numbers take along its sides, at the sizes they would
+        // take alone.
+        for (r, &size) in requests.iter().zip(&alone) {
+            if let Some(k) = r.face {
+                number_band[k] = number_band[k].max(crate::labels::band(size) + 0.2 * size);
+            }
+        }
+        // The island id first (the numbers can slide and shrink around it): in the face with
+        // the largest incircle clear of the face's own edge numbers
+        // (the incircle less the band they take along the sides), among the faces where it
+        // also keeps clear of every label on the page, largest first; where no face has room
+        // at the size its incircle allows, the first face with room at the smallest size.
+        let mut spots: Vec<(DVec2, f64)> = isl
             .corners
             .iter()
             .zip(&number_band)
@@ -733,14 +795,85 @@ pub fn papercraft(
                 let (c, r) = incircle(t);
                 (c, r - band)
             })
-            .fold((DVec2::ZERO, f64::NEG_INFINITY), |best, c| {
-                if c.1 > best.1 { c } else { best }
-            });
+            .collect();
+        spots.sort_by(|x, y| y.1.total_cmp(&x.1));
         let name = &island_name[i];
-        let size = size_in_circle(r, name.len())
-            .min(options.island_id_mm)
-            .max(options.min_number_mm);
+        let size_at = |r: f64| {
+            size_in_circle(r, name.len())
+                .min(options.island_id_mm)
+                .max(options.min_number_mm)
+        };
+        let free = |c: DVec2, size: f64, scratch: &mut Vec<u32>| {
+            let at = tp(c);
+            space.disc_is_free(
+                DVec2::new(at[0], at[1]),
+                disc_radius(size, name.len()),
+                scratch,
+            )
+        };
+        let (centre, size) = spots
+            .iter()
+            .map(|&(c, r)| (c, size_at(r)))
+            .find(|&(c, size)| free(c, size, &mut scratch))
+            .or_else(|| {
+                // The smallest size, in a face or astride a fold (whose two faces give it room).
+                let (fold, partner) = (&net.fold, &gluing.partner);
+                let folds = isl.faces.iter().enumerate().flat_map(|(k, &f)| {
+                    (0..3u32).filter_map(move |c| {
+                        let h = (3 * f + c) as usize;
+                        (fold[h] && (h as u32) < partner[h]).then(|| {
+                            let t = isl.corners[k];
+                            0.5 * (t[c as usize] + t[((c + 1) % 3) as usize])
+                        })
+                    })
+                });
+                // Then anywhere on the island's faces (a grid of points in each).
+                let grid = isl.corners.iter().flat_map(|t| {
+                    (1..6).flat_map(move |i| {
+                        (1..6 - i).map(move |j| {
+                            let (a, b) = (i as f64 / 6.0, j as f64 / 6.0);
+                            t[0] + a * (t[1] - t[0]) + b * (t[2] - t[0])
+                        })
+                    })
+                });
+                spots
+                    .iter()
+                    .map(|&(c, _)| c)
+                    .chain(folds)
+                    .chain(grid)
+                    .map(|c| (c, options.min_number_mm))
+                    .find(|&(c, size)| free(c, size, &mut scratch))
+            })
+            .unwrap_or_else(|| {
+                let (c, r) = spots.first().copied().unwrap_or((DVec2::ZERO, 0.0));
+                (c, size_at(r))
+            });
         let c = tp(centre);
+        space.add_disc(DVec2::new(c[0], c[1]), disc_radius(size, name.len()));
+        for &q in &order {
+            let r = &requests[q];
+            let placed = place_along_side(
+                &r.poly[..r.corners],
+                r.o,
+                r.u,
+                r.len,
+                r.chars,
+                r.max,
+                min_mm,
+                |p| space.box_is_free(&on_page(number_box(p, r.chars)), &mut scratch),
+                |p, bound| {
+                    space.box_crowding(&on_page(number_box(p, r.chars)), bound, &mut scratch2)
+                },
+            );
+            space.add_box(on_page(number_box(&placed, r.chars)));
+            smallest_number =
+                Some(smallest_number.map_or(placed.size, |s: f64| s.min(placed.size)));
+            let text = &mut page_out.texts[r.text];
+            text.at = tp(placed.at);
+            text.angle_deg = page_angle(m.rotate(placed.dir));
+            text.size_mm = placed.size;
+        }
+        requests.clear();
         page_out.texts.push(Text {
             role: Role::IslandId,
             text: name.clone(),

@@ -6,7 +6,9 @@
 //! - no two pieces (faces, tabs) on a page overlap by more than 1e-4 mm²;
 //! - every face on paper is congruent to its 3D face (edge lengths within 0.1 %);
 //! - every cut edge has exactly one tab, and both of its sides carry the same number;
-//! - every piece lies inside its page's printable area.
+//! - every piece lies inside its page's printable area;
+//! - labels (edge numbers, island ids) do not collide: none at 300 faces, at most 2 pairs per
+//!   100 labels at 1,000 faces (glyph boxes from the texts' size, turn and length alone).
 //!
 //! The meshes are research-only fixtures found by `testmeshes::shared` (`TACTILE_SHARED_MESHES`,
 //! default `<repo>/../shared/meshes`); the test prints a note and passes when they are absent.
@@ -112,6 +114,65 @@ fn overlaps(pc: &Papercraft) -> Checked {
         pieces: polys.len(),
         overlaps: found,
     }
+}
+
+/// The box a label's glyphs cover on the page: baseline middle `at`, reading at `angle_deg`
+/// clockwise (y down), `chars` characters of 0.62 em, cap height 0.72 em above the baseline
+/// (a trailing dot counts as a third of a digit). Corners in order.
+fn text_box(t: &unfold::drawing::Text) -> [DVec2; 4] {
+    let a = t.angle_deg.to_radians();
+    let u = DVec2::new(a.cos(), a.sin());
+    let up = DVec2::new(a.sin(), -a.cos());
+    let digits = t.text.chars().filter(|c| *c != '.').count() as f64;
+    let dots = t.text.chars().filter(|c| *c == '.').count() as f64;
+    let w = 0.62 * t.size_mm * (digits + dots / 3.0);
+    let h = 0.72 * t.size_mm;
+    let o = DVec2::new(t.at[0], t.at[1]) - 0.5 * w * u;
+    [o, o + w * u, o + w * u + h * up, o + h * up]
+}
+
+/// Whether two convex quadrilaterals overlap by more than `eps` along every separating axis.
+fn boxes_overlap(p: &[DVec2; 4], q: &[DVec2; 4], eps: f64) -> bool {
+    for poly in [p, q] {
+        for i in 0..4 {
+            let e = poly[(i + 1) % 4] - poly[i];
+            let n = e.perp().normalize_or_zero();
+            let (mut a0, mut a1, mut b0, mut b1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+            for v in p {
+                a0 = a0.min(v.dot(n));
+                a1 = a1.max(v.dot(n));
+            }
+            for v in q {
+                b0 = b0.min(v.dot(n));
+                b1 = b1.max(v.dot(n));
+            }
+            if a1 <= b0 + eps || b1 <= a0 + eps {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// Pairs of labels (edge numbers and island ids) on one page whose glyph boxes overlap.
+fn colliding_labels(pc: &Papercraft) -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    for page in &pc.drawing.pages {
+        let labels: Vec<(&unfold::drawing::Text, [DVec2; 4])> = page
+            .texts
+            .iter()
+            .filter(|t| matches!(t.role, Role::Number | Role::IslandId))
+            .map(|t| (t, text_box(t)))
+            .collect();
+        for i in 0..labels.len() {
+            for j in i + 1..labels.len() {
+                if boxes_overlap(&labels[i].1, &labels[j].1, 0.02) {
+                    out.push((labels[i].0.text.clone(), labels[j].0.text.clone()));
+                }
+            }
+        }
+    }
+    out
 }
 
 fn check(name: &str, m: &Mesh, faces: usize) -> Option<String> {
@@ -259,6 +320,24 @@ fn check(name: &str, m: &Mesh, faces: usize) -> Option<String> {
             );
         }
     }
+    // Readable labels: no two labels touch at 300 faces; at 1,000 faces, where a few spots have
+    // more numbers than paper at the smallest size, at most 2 pairs per 100 labels (before the
+    // labels kept clear of each other, the spatula had 206 pairs in 1,018 labels).
+    let collisions = colliding_labels(&pc);
+    let labels = pc
+        .drawing
+        .pages
+        .iter()
+        .flat_map(|p| &p.texts)
+        .filter(|t| matches!(t.role, Role::Number | Role::IslandId))
+        .count();
+    let allowed = if faces <= 300 { 0 } else { labels / 50 };
+    assert!(
+        collisions.len() <= allowed,
+        "{name} at {faces}: {} pairs of labels collide (at most {allowed} of {labels} labels), first {:?}",
+        collisions.len(),
+        collisions.first()
+    );
     let r = &pc.report;
     // The lowest tab on paper and the length of its edge.
     let mut low: Option<(f64, f64)> = None;
@@ -290,7 +369,7 @@ fn check(name: &str, m: &Mesh, faces: usize) -> Option<String> {
         "{name} at {faces}: edges left without a tab"
     );
     Some(format!(
-        "{name:28} {faces:5} faces: {:3} islands {:2} pages {:4} tabs {:5} pieces, splits {}+{}, smallest tab {:.2} mm (edge {:.2} mm), number {:.1} mm",
+        "{name:28} {faces:5} faces: {:3} islands {:2} pages {:4} tabs {:5} pieces, splits {}+{}, smallest tab {:.2} mm (edge {:.2} mm), number {:.1} mm, {} label collisions {:?}",
         r.islands,
         r.pages,
         r.tabs,
@@ -299,7 +378,9 @@ fn check(name: &str, m: &Mesh, faces: usize) -> Option<String> {
         r.splits_for_pages,
         r.smallest_tab_mm.unwrap_or(0.0),
         low.map_or(0.0, |x| x.1),
-        r.smallest_number_mm.unwrap_or(0.0)
+        r.smallest_number_mm.unwrap_or(0.0),
+        collisions.len(),
+        collisions.first()
     ))
 }
 
