@@ -215,8 +215,8 @@ pub fn number_box(p: &Placed, chars: usize) -> [DVec2; 4] {
 /// uniform grid of 4 mm cells.
 #[derive(Default)]
 pub struct LabelSpace {
-    /// Each box's corners and bounds.
-    boxes: Vec<([DVec2; 4], DVec2, DVec2)>,
+    /// Each box and its bounds.
+    boxes: Vec<(Rect, DVec2, DVec2)>,
     discs: Vec<(DVec2, f64)>,
     cells: crate::overlap::FastMap<(i32, i32), Vec<u32>>,
 }
@@ -241,49 +241,49 @@ fn bounds(q: &[DVec2]) -> (DVec2, DVec2) {
     )
 }
 
-/// Whether rectangles `p` and `q` (corners in order) come closer than `clear` (separating axes:
-/// a rectangle's two side directions are all its axes).
-fn quads_meet(p: &[DVec2; 4], q: &[DVec2; 4], clear: f64) -> bool {
-    for poly in [p, q] {
-        for i in 0..2 {
-            let n = (poly[(i + 1) % 4] - poly[i]).perp().normalize_or_zero();
-            let (mut a0, mut a1, mut b0, mut b1) = (
-                f64::INFINITY,
-                f64::NEG_INFINITY,
-                f64::INFINITY,
-                f64::NEG_INFINITY,
-            );
-            for x in p {
-                let d = x.dot(n);
-                a0 = a0.min(d);
-                a1 = a1.max(d);
-            }
-            for x in q {
-                let d = x.dot(n);
-                b0 = b0.min(d);
-                b1 = b1.max(d);
-            }
-            if a1 + clear <= b0 || b1 + clear <= a0 {
-                return false;
-            }
-        }
-    }
-    true
+/// A rectangle as centre, unit side direction and half extents (along `u` and its normal).
+#[derive(Clone, Copy, Debug)]
+struct Rect {
+    c: DVec2,
+    u: DVec2,
+    hu: f64,
+    hv: f64,
 }
 
-/// Whether the disc (`c`, `r`) comes within `clear` of convex quadrilateral `q`.
-fn disc_meets_quad(c: DVec2, r: f64, q: &[DVec2; 4], clear: f64) -> bool {
-    let inside = (0..4).all(|i| (q[(i + 1) % 4] - q[i]).perp_dot(c - q[i]) >= 0.0)
-        || (0..4).all(|i| (q[(i + 1) % 4] - q[i]).perp_dot(c - q[i]) <= 0.0);
-    if inside {
-        return true;
+impl Rect {
+    /// From corners `[a, b, b + up, a + up]` with `up` normal to `b - a` (a text box).
+    fn of(q: &[DVec2; 4]) -> Rect {
+        let e = q[1] - q[0];
+        let len = e.length();
+        Rect {
+            c: 0.25 * (q[0] + q[1] + q[2] + q[3]),
+            u: if len > 0.0 { e / len } else { DVec2::X },
+            hu: 0.5 * len,
+            hv: 0.5 * (q[3] - q[0]).length(),
+        }
     }
-    (0..4).any(|i| {
-        let (a, b) = (q[i], q[(i + 1) % 4]);
-        let e = b - a;
-        let t = ((c - a).dot(e) / e.length_squared().max(1e-24)).clamp(0.0, 1.0);
-        (a + t * e).distance(c) < r + clear
-    })
+
+    /// Half its extent along unit `axis`.
+    fn reach(&self, axis: DVec2) -> f64 {
+        self.hu * self.u.dot(axis).abs() + self.hv * self.u.perp().dot(axis).abs()
+    }
+}
+
+/// Whether rectangles `p` and `q` come closer than `clear` (separating axes: their side
+/// directions are all the axes two rectangles need).
+fn rects_meet(p: &Rect, q: &Rect, clear: f64) -> bool {
+    let d = q.c - p.c;
+    [p.u, p.u.perp(), q.u, q.u.perp()]
+        .into_iter()
+        .all(|axis| d.dot(axis).abs() < p.reach(axis) + q.reach(axis) + clear)
+}
+
+/// Whether the disc (`c`, `r`) comes within `clear` of rectangle `q`.
+fn disc_meets_rect(c: DVec2, r: f64, q: &Rect, clear: f64) -> bool {
+    let d = c - q.c;
+    let x = (d.dot(q.u).abs() - q.hu).max(0.0);
+    let y = (d.dot(q.u.perp()).abs() - q.hv).max(0.0);
+    x * x + y * y < (r + clear) * (r + clear)
 }
 
 impl LabelSpace {
@@ -301,7 +301,7 @@ impl LabelSpace {
     }
 
     /// Whether label `id` comes within `clear` of box `q` (bounds `lo`..`hi`).
-    fn meets_box(&self, id: u32, q: &[DVec2; 4], lo: DVec2, hi: DVec2, clear: f64) -> bool {
+    fn meets_box(&self, id: u32, q: &Rect, lo: DVec2, hi: DVec2, clear: f64) -> bool {
         let id = id as usize;
         if id < DISC {
             let (b, blo, bhi) = &self.boxes[id];
@@ -309,14 +309,14 @@ impl LabelSpace {
                 || blo.y > hi.y + clear
                 || bhi.x + clear < lo.x
                 || bhi.y + clear < lo.y;
-            !apart && quads_meet(q, b, clear)
+            !apart && rects_meet(q, b, clear)
         } else {
             let (c, r) = self.discs[id - DISC];
             let apart = c.x - r > hi.x + clear
                 || c.y - r > hi.y + clear
                 || c.x + r + clear < lo.x
                 || c.y + r + clear < lo.y;
-            !apart && disc_meets_quad(c, r, q, clear)
+            !apart && disc_meets_rect(c, r, q, clear)
         }
     }
 
@@ -332,6 +332,7 @@ impl LabelSpace {
     /// Whether a text box `q` would keep clear of every label here.
     pub fn box_is_free(&self, q: &[DVec2; 4], scratch: &mut Vec<u32>) -> bool {
         let (lo, hi) = bounds(q);
+        let q = &Rect::of(q);
         self.nearby(lo, hi, scratch);
         !scratch
             .iter()
@@ -343,6 +344,7 @@ impl LabelSpace {
     /// stops at `bound`.
     pub fn box_crowding(&self, q: &[DVec2; 4], bound: usize, scratch: &mut Vec<u32>) -> usize {
         let (lo, hi) = bounds(q);
+        let q = &Rect::of(q);
         self.nearby(lo, hi, scratch);
         scratch.sort_unstable();
         scratch.dedup();
@@ -368,7 +370,7 @@ impl LabelSpace {
         scratch.iter().all(|&id| {
             let id = id as usize;
             if id < DISC {
-                !disc_meets_quad(c, r, &self.boxes[id].0, CLEAR_MM)
+                !disc_meets_rect(c, r, &self.boxes[id].0, CLEAR_MM)
             } else {
                 let (d, s) = self.discs[id - DISC];
                 d.distance(c) >= r + s + CLEAR_MM
@@ -379,7 +381,7 @@ impl LabelSpace {
     pub fn add_box(&mut self, q: [DVec2; 4]) {
         let (lo, hi) = bounds(&q);
         let id = self.boxes.len() as u32;
-        self.boxes.push((q, lo, hi));
+        self.boxes.push((Rect::of(&q), lo, hi));
         self.insert(lo, hi, id);
     }
 
@@ -440,6 +442,58 @@ mod tests {
         assert_eq!(island_id(26), "AA");
         assert_eq!(island_id(27), "AB");
         assert_eq!(island_id(26 * 27), "AAA");
+    }
+
+    #[test]
+    fn rectangles_meet_by_their_gap_whatever_their_turn() {
+        let boxed = |c: DVec2, deg: f64, w: f64, h: f64| {
+            let u = DVec2::from_angle(deg.to_radians());
+            let a = c - 0.5 * w * u - 0.5 * h * u.perp();
+            let b = a + w * u;
+            [a, b, b + h * u.perp(), a + h * u.perp()]
+        };
+        let p = Rect::of(&boxed(DVec2::ZERO, 0.0, 2.0, 1.0));
+        // 0.1 mm apart side by side.
+        let q = Rect::of(&boxed(DVec2::new(2.1, 0.0), 0.0, 2.0, 1.0));
+        assert!(rects_meet(&p, &q, 0.15) && !rects_meet(&p, &q, 0.05));
+        // A diamond whose corner reaches 0.05 into p's right side (p ends at x = 1), then one
+        // 0.2 short of it.
+        let r = 0.5f64.sqrt();
+        let d = Rect::of(&boxed(DVec2::new(0.95 + r, 0.0), 45.0, 1.0, 1.0));
+        assert!(rects_meet(&p, &d, 0.0));
+        let d = Rect::of(&boxed(DVec2::new(1.05 + r, 0.0), 45.0, 1.0, 1.0));
+        assert!(!rects_meet(&p, &d, 0.0));
+        let d = Rect::of(&boxed(DVec2::new(1.2 + r, 0.0), 45.0, 1.0, 1.0));
+        assert!(!rects_meet(&p, &d, 0.1) && rects_meet(&p, &d, 0.25));
+        // Discs: inside, off a side, off a corner.
+        assert!(disc_meets_rect(DVec2::ZERO, 0.1, &p, 0.0));
+        assert!(!disc_meets_rect(DVec2::new(0.0, 0.9), 0.3, &p, 0.0));
+        assert!(disc_meets_rect(DVec2::new(0.0, 0.9), 0.3, &p, 0.15));
+        let corner = DVec2::new(1.0, 0.5) + DVec2::splat(0.3 / 2f64.sqrt());
+        assert!(!disc_meets_rect(corner, 0.29, &p, 0.0) && disc_meets_rect(corner, 0.31, &p, 0.0));
+    }
+
+    #[test]
+    fn a_number_slides_off_a_label_already_there() {
+        let t = [DVec2::ZERO, DVec2::new(30.0, 0.0), DVec2::new(15.0, 20.0)];
+        let mut space = LabelSpace::default();
+        let first = along_side(&t, t[0], DVec2::X, 30.0, 2, 3.0, 1.2);
+        space.add_box(number_box(&first, 2));
+        let mut scratch = Vec::new();
+        let second = place_along_side(
+            &t,
+            t[0],
+            DVec2::X,
+            30.0,
+            2,
+            3.0,
+            1.2,
+            |p| space.box_is_free(&number_box(p, 2), &mut scratch),
+            |_, _| 0,
+        );
+        assert!(second.at.distance(first.at) > DIGIT_WIDTH * 2.0 * 1.2);
+        assert!(space.box_is_free(&number_box(&second, 2), &mut Vec::new()));
+        assert!(!space.box_is_free(&number_box(&first, 2), &mut Vec::new()));
     }
 
     #[test]
