@@ -84,19 +84,26 @@ pub fn band(s: f64) -> f64 {
     0.25 + 0.12 * s + CAP_HEIGHT * s
 }
 
-/// Places `chars` characters along the side from `o` in direction `u` (unit), inside convex
-/// `poly` (which lies to the left of the side), at most `max` and at least `min` mm: the first
-/// candidate of [`place_along_side`], with nothing else on the paper to avoid.
-pub fn along_side(
-    poly: &[DVec2],
-    o: DVec2,
-    u: DVec2,
-    length: f64,
-    chars: usize,
-    max: f64,
-    min: f64,
-) -> Placed {
-    place_along_side(poly, o, u, length, chars, max, min, |_| true, |_, _| 0)
+/// A number to place along a side of a face or tab.
+#[derive(Clone, Copy, Debug)]
+pub struct SideLabel<'a> {
+    /// The convex face or tab it sits in, to the left of the side (at most 8 corners).
+    pub poly: &'a [DVec2],
+    /// The side: from `o` along the unit direction `u`, `length` mm long.
+    pub o: DVec2,
+    pub u: DVec2,
+    pub length: f64,
+    /// Characters in the text.
+    pub chars: usize,
+    /// Largest and smallest size, mm.
+    pub max: f64,
+    pub min: f64,
+}
+
+/// Places a number along its side inside its polygon, as large as fits up to `max` (at least
+/// `min`): the first candidate of [`place_along_side`], with nothing else on the paper to avoid.
+pub fn along_side(label: &SideLabel) -> Placed {
+    place_along_side(label, |_| true, |_, _| 0)
 }
 
 /// Tries the places a number can take along its side, best first, and returns the first that
@@ -109,18 +116,20 @@ pub fn along_side(
 /// towards either end, then the same up to three cap heights further from the side: the first
 /// of those for which `crowding` (how many labels it would overlap or come near; it may stop
 /// counting at the bound it is given, the least so far) is 0, else the one for which it is least.
-#[allow(clippy::too_many_arguments)]
 pub fn place_along_side(
-    poly: &[DVec2],
-    o: DVec2,
-    u: DVec2,
-    length: f64,
-    chars: usize,
-    max: f64,
-    min: f64,
+    label: &SideLabel,
     mut accept: impl FnMut(&Placed) -> bool,
     mut crowding: impl FnMut(&Placed, usize) -> usize,
 ) -> Placed {
+    let SideLabel {
+        poly,
+        o,
+        u,
+        length,
+        chars,
+        max,
+        min,
+    } = *label;
     let v = u.perp();
     let mut local = [DVec2::ZERO; 8];
     let n = poly.len().min(8);
@@ -477,17 +486,20 @@ mod tests {
     fn a_number_slides_off_a_label_already_there() {
         let t = [DVec2::ZERO, DVec2::new(30.0, 0.0), DVec2::new(15.0, 20.0)];
         let mut space = LabelSpace::default();
-        let first = along_side(&t, t[0], DVec2::X, 30.0, 2, 3.0, 1.2);
+        let side = SideLabel {
+            poly: &t,
+            o: t[0],
+            u: DVec2::X,
+            length: 30.0,
+            chars: 2,
+            max: 3.0,
+            min: 1.2,
+        };
+        let first = along_side(&side);
         space.add_box(number_box(&first, 2));
         let mut scratch = Vec::new();
         let second = place_along_side(
-            &t,
-            t[0],
-            DVec2::X,
-            30.0,
-            2,
-            3.0,
-            1.2,
+            &side,
             |p| space.box_is_free(&number_box(p, 2), &mut scratch),
             |_, _| 0,
         );
@@ -499,10 +511,26 @@ mod tests {
     #[test]
     fn a_number_fits_inside_its_face() {
         let t = [DVec2::ZERO, DVec2::new(20.0, 0.0), DVec2::new(10.0, 15.0)];
-        let p = along_side(&t, t[0], DVec2::X, 20.0, 2, 3.0, 1.0);
+        let p = along_side(&SideLabel {
+            poly: &t,
+            o: t[0],
+            u: DVec2::X,
+            length: 20.0,
+            chars: 2,
+            max: 3.0,
+            min: 1.0,
+        });
         assert_eq!(p.size, 3.0);
         let small = [DVec2::ZERO, DVec2::new(4.0, 0.0), DVec2::new(2.0, 2.0)];
-        let q = along_side(&small, small[0], DVec2::X, 4.0, 3, 3.0, 0.5);
+        let q = along_side(&SideLabel {
+            poly: &small,
+            o: small[0],
+            u: DVec2::X,
+            length: 4.0,
+            chars: 3,
+            max: 3.0,
+            min: 0.5,
+        });
         assert!(q.size < 3.0 && q.size >= 0.5);
         let w = DIGIT_WIDTH * q.size * 3.0;
         assert!(q.at.x - w / 2.0 >= 0.0 && q.at.x + w / 2.0 <= 4.0);

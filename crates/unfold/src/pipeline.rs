@@ -12,8 +12,8 @@ use crate::geom::Rigid;
 use crate::gluing::{NONE, glue};
 use crate::islands::{IslandOptions, grow_islands};
 use crate::labels::{
-    LabelSpace, along_side, disc_radius, edge_number_text, incircle, island_id, number_box,
-    place_along_side, size_in_circle,
+    LabelSpace, SideLabel, along_side, disc_radius, edge_number_text, incircle, island_id,
+    number_box, place_along_side, size_in_circle,
 };
 use crate::layout::{PageSpec, best_orientation, layout};
 use crate::outline::cut_loops;
@@ -258,6 +258,20 @@ struct NumberRequest {
     len: f64,
     chars: usize,
     max: f64,
+}
+
+impl NumberRequest {
+    fn side(&self, min: f64) -> SideLabel<'_> {
+        SideLabel {
+            poly: &self.poly[..self.corners],
+            o: self.o,
+            u: self.u,
+            length: self.len,
+            chars: self.chars,
+            max: self.max,
+            min,
+        }
+    }
 }
 
 /// Each face's cluster, the number of clusters, and each cluster's saliency range.
@@ -752,18 +766,7 @@ pub fn papercraft(
         let min_mm = options.min_number_mm;
         let alone: Vec<f64> = requests
             .iter()
-            .map(|r| {
-                along_side(
-                    &r.poly[..r.corners],
-                    r.o,
-                    r.u,
-                    r.len,
-                    r.chars,
-                    r.max,
-                    min_mm,
-                )
-                .size
-            })
+            .map(|r| along_side(&r.side(min_mm)).size)
             .collect();
         let mut order: Vec<usize> = (0..requests.len()).collect();
         order.sort_by(|&x, &y| alone[x].total_cmp(&alone[y]).then(x.cmp(&y)));
@@ -853,13 +856,7 @@ pub fn papercraft(
         for &q in &order {
             let r = &requests[q];
             let placed = place_along_side(
-                &r.poly[..r.corners],
-                r.o,
-                r.u,
-                r.len,
-                r.chars,
-                r.max,
-                min_mm,
+                &r.side(min_mm),
                 |p| space.box_is_free(&on_page(number_box(p, r.chars)), &mut scratch),
                 |p, bound| {
                     space.box_crowding(&on_page(number_box(p, r.chars)), bound, &mut scratch2)
