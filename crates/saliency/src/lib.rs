@@ -25,6 +25,7 @@
 //! I/O: readers take `impl Read`, writers `impl Write`.
 
 pub mod blend;
+pub mod denormals;
 pub mod depth;
 pub mod infer;
 pub mod loss;

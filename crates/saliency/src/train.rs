@@ -481,6 +481,8 @@ pub fn train(
     if used.is_empty() {
         return Err(SaliencyError::NoComparisons);
     }
+    // Subnormal floats flushed to zero here and in each batch half (see crate::denormals).
+    let _flush = crate::denormals::FlushDenormals::new();
     let mut net = Network::init(&options.sizes, options.init_std, options.seed);
     let mut opt = OptimizerState::new(&net, options.optimizer);
     let mut rng = sampling_rng(options.seed);
@@ -639,6 +641,7 @@ impl Half {
         weights: (f32, f32),
         margin: f32,
     ) -> PairStats {
+        let _flush = crate::denormals::FlushDenormals::new();
         for l in &mut self.grad.layers {
             l.weights.fill(0.0);
             l.biases.fill(0.0);
