@@ -57,7 +57,7 @@ pub fn convex_overlap(a: &[DVec2], b: &[DVec2], eps: f64) -> bool {
     fn fixed<const N: usize, const M: usize>(a: &[DVec2], b: &[DVec2], eps: f64) -> bool {
         let a: &[DVec2; N] = a.try_into().unwrap();
         let b: &[DVec2; M] = b.try_into().unwrap();
-        !separated_fixed(a, b, eps) && !separated_fixed(b, a, eps)
+        !separated_by_edges_of(a, b, eps) && !separated_by_edges_of(b, a, eps)
     }
     match (a.len(), b.len()) {
         (3, 3) => fixed::<3, 3>(a, b, eps),
@@ -68,40 +68,9 @@ pub fn convex_overlap(a: &[DVec2], b: &[DVec2], eps: f64) -> bool {
     }
 }
 
-/// [`separated_by_edges_of`] for polygons of known sizes.
+/// Whether an edge line of `p` separates it from `q` by more than `eps`. Inlined, so the fixed
+/// sizes of [`convex_overlap`]'s triangles and tabs unroll its loops.
 #[inline(always)]
-fn separated_fixed<const N: usize, const M: usize>(
-    p: &[DVec2; N],
-    q: &[DVec2; M],
-    eps: f64,
-) -> bool {
-    for i in 0..N {
-        let e = p[(i + 1) % N] - p[i];
-        let len2 = e.length_squared();
-        if len2 == 0.0 {
-            continue;
-        }
-        let n = e.perp();
-        let (mut plo, mut phi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for v in p {
-            let d = n.dot(*v);
-            plo = plo.min(d);
-            phi = phi.max(d);
-        }
-        let (mut qlo, mut qhi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for v in q {
-            let d = n.dot(*v);
-            qlo = qlo.min(d);
-            qhi = qhi.max(d);
-        }
-        let overlap = phi.min(qhi) - plo.max(qlo);
-        if overlap <= 0.0 || overlap * overlap <= eps * eps * len2 {
-            return true;
-        }
-    }
-    false
-}
-
 fn separated_by_edges_of(p: &[DVec2], q: &[DVec2], eps: f64) -> bool {
     for i in 0..p.len() {
         let e = p[(i + 1) % p.len()] - p[i];

@@ -477,11 +477,13 @@ pub fn place_tabs(
                 let pick = match (th, tp) {
                     (Ok(x), Ok(y)) => Some(if y.height > x.height + 1e-9 { y } else { x }),
                     (Ok(x), Err(_)) | (Err(_), Ok(x)) => Some(x),
-                    (Err(_), Err(_)) if options.move_blockers => {
-                        // Room among the faces but placed tabs in the way: move them to the
-                        // other side of their edges when they fit there.
+                    (Err(_), Err(_)) => {
+                        // With `move_blockers`, when there is room among the faces but placed tabs
+                        // are in the way: move them to the other side of their edges when they
+                        // fit there. Otherwise the edge is a conflict.
                         let mut moved = None;
-                        for found in [&first[i].0, &first[i].1] {
+                        let tries = if options.move_blockers { 2 } else { 0 };
+                        for found in [&first[i].0, &first[i].1].into_iter().take(tries) {
                             let Ok(t) = found else { continue };
                             let isl = net.face_island[(t.side / 3) as usize] as usize;
                             let hits = tab_hits(&t.polygon, &index[isl], eps, &mut candidates);
@@ -539,16 +541,6 @@ pub fn place_tabs(
                                 blocker: b,
                             });
                         }
-                        None
-                    }
-                    (Err(_), Err(_)) => {
-                        let b = best(h, &index, true, &mut candidates)
-                            .err()
-                            .unwrap_or(h / 3);
-                        conflicts.push(Conflict {
-                            face: h / 3,
-                            blocker: b,
-                        });
                         None
                     }
                 };
