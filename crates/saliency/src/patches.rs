@@ -40,6 +40,24 @@ pub struct PatchOptions {
     pub context_window_px: u32,
     #[serde(default)]
     pub context_stride_px: u32,
+    /// The main patch's relative depths are multiplied by this before the clamp (default 1;
+    /// not in the paper): the fine relief of buttons and keys is a few thousandths of the depth
+    /// unit, which a gain of 4 (the depth unit scaled to the 75-pixel window) makes visible.
+    #[serde(default = "one")]
+    pub depth_gain: f32,
+    /// Three more inputs after the patches (not in the paper, which found it "difficult to
+    /// represent the position of the pixel that we are computing the saliency for"; here it is
+    /// given directly): the patch centre's offset from the image centre, across and down, in half
+    /// image heights, and its depth in front of (negative) or behind the bounding-sphere centre
+    /// in depth units. Views look at the bounding-sphere centre with up kept up where the pose
+    /// finds it, so these say how high on the object and how far from its middle a point is
+    /// (default false).
+    #[serde(default)]
+    pub position_inputs: bool,
+}
+
+fn one() -> f32 {
+    1.0
 }
 
 impl Default for PatchOptions {
@@ -50,6 +68,8 @@ impl Default for PatchOptions {
             background: 2.0,
             context_window_px: 0,
             context_stride_px: 0,
+            depth_gain: 1.0,
+            position_inputs: false,
         }
     }
 }
@@ -62,7 +82,13 @@ impl PatchOptions {
 
     /// Values in a patch (the network's input size), the context's included.
     pub fn inputs(&self) -> usize {
-        self.side() * self.side() + self.context().map_or(0, |c| c.side() * c.side())
+        self.side() * self.side()
+            + self.context().map_or(0, |c| c.side() * c.side())
+            + if self.position_inputs {
+                POSITION_INPUTS
+            } else {
+                0
+            }
     }
 
     /// The context level as plain patch options, if there is one.
@@ -73,6 +99,8 @@ impl PatchOptions {
             background: self.background,
             context_window_px: 0,
             context_stride_px: 0,
+            depth_gain: 1.0,
+            position_inputs: false,
         })
     }
 
@@ -102,6 +130,12 @@ impl PatchOptions {
             return bad(format!(
                 "patch background {}: give a positive number",
                 self.background
+            ));
+        }
+        if !(self.depth_gain > 0.0 && self.depth_gain.is_finite()) {
+            return bad(format!(
+                "patch depth gain {}: give a positive number",
+                self.depth_gain
             ));
         }
         if let Some(c) = self.context()
@@ -246,17 +280,24 @@ impl Level {
     }
 }
 
+/// Values [`PatchOptions::position_inputs`] adds.
+pub const POSITION_INPUTS: usize = 3;
+
 /// Extracts patches with fixed settings: the main level and, when set, the context level
 /// (see [`PatchOptions::context_window_px`]), written one after the other.
 #[derive(Clone, Debug)]
 pub struct Sampler {
     main: Level,
     context: Option<Level>,
+    /// `1 / depth unit` when the position inputs are on.
+    position: Option<f32>,
 }
 
 /// One view's depth image, rearranged for fast patch extraction, per level.
 #[derive(Clone, Debug)]
 pub struct Grid {
+    /// Half the image width and height, pixels.
+    half: (f32, f32),
     main: LevelGrid,
     context: Option<LevelGrid>,
 }
@@ -265,13 +306,20 @@ impl Sampler {
     /// A sampler for patches in `depth_unit_mm` units.
     pub fn new(options: &PatchOptions, depth_unit_mm: f32) -> Sampler {
         Sampler {
-            main: Level::new(options, depth_unit_mm),
+            main: Level::new(options, depth_unit_mm / options.depth_gain),
             context: options.context().map(|c| Level::new(&c, depth_unit_mm)),
+            position: options.position_inputs.then_some(1.0 / depth_unit_mm),
         }
     }
 
     pub fn inputs(&self) -> usize {
-        self.main.inputs() + self.context.as_ref().map_or(0, Level::inputs)
+        self.main.inputs()
+            + self.context.as_ref().map_or(0, Level::inputs)
+            + if self.position.is_some() {
+                POSITION_INPUTS
+            } else {
+                0
+            }
     }
 
     /// The reference depth of a patch centred at pixel (x, y): the depth shown there, or
@@ -285,7 +333,9 @@ impl Sampler {
 
     /// Rearranges a view's depth image for [`Sampler::extract`].
     pub fn grid(&self, view: &DepthView) -> Grid {
+        let z = &view.zbuffer;
         Grid {
+            half: (z.width as f32 * 0.5, z.height as f32 * 0.5),
             main: self.main.grid(view),
             context: self.context.as_ref().map(|c| c.grid(view)),
         }
@@ -296,8 +346,20 @@ impl Sampler {
     pub fn extract(&self, grid: &Grid, x: u32, y: u32, z_ref: f32, out: &mut [f32]) {
         let n = self.main.inputs();
         self.main.extract(&grid.main, x, y, z_ref, &mut out[..n]);
+        let mut n = n;
         if let (Some(c), Some(g)) = (&self.context, &grid.context) {
             c.extract(g, x, y, z_ref, &mut out[n..n + c.inputs()]);
+            n += c.inputs();
+        }
+        if let Some(inv) = self.position {
+            position(
+                grid.half,
+                x,
+                y,
+                z_ref,
+                inv,
+                &mut out[n..n + POSITION_INPUTS],
+            );
         }
     }
 
@@ -306,10 +368,26 @@ impl Sampler {
     pub fn extract_direct(&self, view: &DepthView, x: u32, y: u32, z_ref: f32, out: &mut [f32]) {
         let n = self.main.inputs();
         self.main.extract_direct(view, x, y, z_ref, &mut out[..n]);
+        let mut n = n;
         if let Some(c) = &self.context {
             c.extract_direct(view, x, y, z_ref, &mut out[n..n + c.inputs()]);
+            n += c.inputs();
+        }
+        if let Some(inv) = self.position {
+            let z = &view.zbuffer;
+            let half = (z.width as f32 * 0.5, z.height as f32 * 0.5);
+            position(half, x, y, z_ref, inv, &mut out[n..n + POSITION_INPUTS]);
         }
     }
+}
+
+/// The position inputs of a patch centred at pixel (x, y) at depth `z_ref` (mm from the
+/// bounding-sphere centre, which every view looks at) in an image of half size `half`.
+#[inline]
+fn position(half: (f32, f32), x: u32, y: u32, z_ref: f32, inv_unit: f32, out: &mut [f32]) {
+    out[0] = (x as f32 + 0.5 - half.0) / half.1;
+    out[1] = (y as f32 + 0.5 - half.1) / half.1;
+    out[2] = z_ref * inv_unit;
 }
 
 #[cfg(test)]
@@ -404,6 +482,14 @@ mod tests {
                 context_stride_px: 4,
                 ..PatchOptions::default()
             },
+            // With a depth gain and the position inputs after both levels.
+            PatchOptions {
+                context_window_px: 64,
+                context_stride_px: 4,
+                depth_gain: 4.0,
+                position_inputs: true,
+                ..PatchOptions::default()
+            },
         ] {
             let o = ViewOptions {
                 image_px: 64,
@@ -426,5 +512,76 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn position_inputs_say_where_the_point_lies_in_its_view() {
+        let m = cube(20.0, 4);
+        let o = ViewOptions::default();
+        let frame = Frame::new(&m, &o).unwrap();
+        let views = render_views(&m, &frame, &viewpoints(&o.directions, Quat::IDENTITY));
+        let p = PatchOptions {
+            position_inputs: true,
+            ..PatchOptions::default()
+        };
+        assert_eq!(p.inputs(), 225 + POSITION_INPUTS);
+        let s = Sampler::new(&p, frame.depth_unit_mm);
+        let v = &views[4];
+        let g = s.grid(v);
+        let mut out = vec![0.0; s.inputs()];
+        let at = |x: u32, y: u32, out: &mut Vec<f32>| {
+            let zr = Sampler::center_depth(v, x, y, 0.0);
+            s.extract(&g, x, y, zr, out);
+            [out[225], out[226], out[227]]
+        };
+        // The centre of the facing cube side: the middle of the image, half a side (10 mm)
+        // in front of the centre, in radius units (17.3 mm).
+        let c = at(150, 150, &mut out);
+        assert!(c[0].abs() < 0.01 && c[1].abs() < 0.01, "{c:?}");
+        assert!((c[2] + 10.0 / frame.depth_unit_mm).abs() < 0.02, "{c:?}");
+        // Right of and above the middle: positive across, negative down, the same depth.
+        let r = at(200, 100, &mut out);
+        // Pixel centres, in half image heights (150 px).
+        assert!((r[0] - 50.5 / 150.0).abs() < 1e-5 && (r[1] + 49.5 / 150.0).abs() < 1e-5);
+        assert!((r[2] - c[2]).abs() < 1e-4);
+        // The patch values before them are the plain patch's.
+        let plain = Sampler::new(&PatchOptions::default(), frame.depth_unit_mm);
+        let mut q = vec![0.0; 225];
+        plain.extract(
+            &plain.grid(v),
+            200,
+            100,
+            Sampler::center_depth(v, 200, 100, 0.0),
+            &mut q,
+        );
+        assert_eq!(&out[..225], &q[..]);
+    }
+
+    #[test]
+    fn a_depth_gain_scales_the_main_patch_before_the_clamp() {
+        let m = crate::synthetic::handle_box(2, true).mesh;
+        let o = ViewOptions::default();
+        let frame = Frame::new(&m, &o).unwrap();
+        let views = render_views(&m, &frame, &viewpoints(&o.directions, Quat::IDENTITY));
+        let v = &views[6];
+        let one = Sampler::new(&PatchOptions::default(), frame.depth_unit_mm);
+        let four = Sampler::new(
+            &PatchOptions {
+                depth_gain: 4.0,
+                ..PatchOptions::default()
+            },
+            frame.depth_unit_mm,
+        );
+        let zr = Sampler::center_depth(v, 150, 150, 0.0);
+        let (mut a, mut b) = (vec![0.0; 225], vec![0.0; 225]);
+        one.extract_direct(v, 150, 150, zr, &mut a);
+        four.extract_direct(v, 150, 150, zr, &mut b);
+        let mut scaled = 0;
+        for (x, y) in a.iter().zip(&b) {
+            let want = (4.0 * x).clamp(-2.0, 2.0);
+            assert!((y - want).abs() < 1e-5, "{x} -> {y}, want {want}");
+            scaled += usize::from(x.abs() > 1e-3 && x.abs() < 0.5);
+        }
+        assert!(scaled > 10, "the view shows some relief");
     }
 }

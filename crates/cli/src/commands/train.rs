@@ -105,6 +105,12 @@ pub struct TrainSettings {
     /// The context patch's subsampling stride in pixels.
     #[arg(long, default_value_t = 20, value_name = "PX")]
     pub context_stride_px: u32,
+    /// Multiplies the main patch's relative depths before the clamp (1 = the paper's scale).
+    #[arg(long, default_value_t = 1.0, value_name = "G")]
+    pub depth_gain: f32,
+    /// Three more inputs: where the patch centre lies in its view (across, down, depth).
+    #[arg(long)]
+    pub position_inputs: bool,
     /// Hidden layer sizes, comma-separated (the input is the patch size, the output 1).
     #[arg(long, default_value = "100,100,50,20", value_name = "N,N,..")]
     pub hidden: String,
@@ -169,6 +175,8 @@ impl TrainSettings {
             } else {
                 0
             },
+            depth_gain: a.depth_gain,
+            position_inputs: a.position_inputs,
             ..PatchOptions::default()
         };
         let mut sizes = vec![patch.inputs()];
