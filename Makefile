@@ -13,7 +13,7 @@ OUT ?= out
 APT_PACKAGES := prusa-slicer admesh librsvg2-bin chromium chromium-driver blender python3-numpy xvfb nodejs
 PIP_PACKAGES := lib3mf
 
-.PHONY: all build demo test test-deps bench bench-peers lint data profiles figures clean
+.PHONY: all build demo test test-deps bench bench-peers lint data profiles figures real-check clean
 
 all: build
 
@@ -82,20 +82,35 @@ data: build
 # Trains the default grasp, press and touch profiles from data/ (bit-for-bit reproducible: the
 # data and the training are deterministic for their seeds). Settings beyond the paper's: Adam
 # at 3e-4 for 200 passes (the paper's descent at 1e-4 learns far slower on this data), meshes
-# put with their up on screen up (auto-up), and two random turns about up per mesh. Grasp also
-# gets a coarse 15 x 15 context patch over the whole 300-pixel view beside the paper's 75-pixel
-# patch (where on the object a point is): its 5-fold error by comparison falls from 15.4% to
-# 11.8% at 100 passes, and on the shared real meshes the handles of the hammer, knife, drill and
-# teapot come out clearer. Press and touch do not: the context lowers their error on the
-# generated data too (18.7% -> 15.1%, 11.7% -> 9.1%) but on real meshes it flattens Homer, James
-# and the cell phone into one colour (their silhouettes are unlike the generated ones).
-PROFILE_FLAGS := --optimizer adam --lr 3e-4 --passes 200 --seed 1 --pose auto-up --rotations 2
-GRASP_FLAGS := $(PROFILE_FLAGS) --context-window-px 300 --context-stride-px 20
+# put with their up on screen up (auto-up), and random turns about up per mesh. Chosen by the
+# 5-fold error on the generated data and by the shared real meshes (`make real-check`: does a
+# person's high region score above their low one), since the generated data cannot show how
+# real scans differ:
+# - grasp: 2 turns, a coarse 15 x 15 context patch over the whole 300-pixel view beside the
+#   paper's 75-pixel patch, the main patch's depths x 4 and the patch centre's position in its
+#   view as inputs (real-mesh AUC 0.80 -> 0.89: the knife, teapot, hammer and spatula handles
+#   stand out; 5-fold error 12.6% -> 12.4%);
+# - press: 2 turns and nothing else: the context patch and more turns lower its error on the
+#   generated data (18.9% -> 14.1%) but turn the real cell phone's keypad below its back;
+# - touch: 6 turns and the context patch (5-fold error 12.1% -> 8.1%; real AUC 0.78 -> 0.96:
+#   Spot's head, not its hooves, highest).
+PROFILE_FLAGS := --optimizer adam --lr 3e-4 --passes 200 --seed 1 --pose auto-up
+CONTEXT_FLAGS := --context-window-px 300 --context-stride-px 20
+GRASP_FLAGS := $(PROFILE_FLAGS) --rotations 2 $(CONTEXT_FLAGS) --depth-gain 4 --position-inputs
+PRESS_FLAGS := $(PROFILE_FLAGS) --rotations 2
+TOUCH_FLAGS := $(PROFILE_FLAGS) --rotations 6 $(CONTEXT_FLAGS)
 profiles: build
 	@test -f data/grasp/rankings.jsonl || { echo "no data/: run make data first"; exit 2; }
 	$(TACTILE) train data/grasp/rankings.jsonl -o profiles/grasp.model.json $(GRASP_FLAGS)
-	$(TACTILE) train data/press/rankings.jsonl -o profiles/press.model.json $(PROFILE_FLAGS)
-	$(TACTILE) train data/touch/rankings.jsonl -o profiles/touch.model.json $(PROFILE_FLAGS)
+	$(TACTILE) train data/press/rankings.jsonl -o profiles/press.model.json $(PRESS_FLAGS)
+	$(TACTILE) train data/touch/rankings.jsonl -o profiles/touch.model.json $(TOUCH_FLAGS)
+
+# How the default profiles do on the shared real meshes, as a person judges them: per mesh the
+# AUC between a region people handle (a handle, a button, the top of a head) and one they do not
+# (bench/real_regions.json); the test tier asserts it too (crates/cli/tests/real_regions.rs).
+real-check: build
+	@test -d $(SHARED_MESHES) || { echo "$(SHARED_MESHES) not found: the check needs the shared meshes"; exit 2; }
+	python3 bench/real_regions.py --tactile $(TACTILE) --meshes $(SHARED_MESHES)
 
 # The README's saliency maps of real meshes (paper figure 1 style: jet colours, two views), from
 # the shared research meshes when present; the meshes themselves are never copied.
