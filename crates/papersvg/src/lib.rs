@@ -1,5 +1,9 @@
-//! SVG pages for a papercraft [`Drawing`]: one document per page, sized in millimetres, written
-//! with the `svg` crate. The writer only serializes; every position comes from the drawing.
+//! SVG pages for a papercraft [`Drawing`]: one document per page, sized in millimetres. The
+//! writer only serializes; every position comes from the drawing. It writes the text straight
+//! into one buffer, in the form the `svg` crate's writer gives (attributes sorted by name, each
+//! element on a line of its own, `&`, `<` and `>` escaped): building the crate's tree of
+//! elements and attribute maps took most of the writer's time and allocations. The tests read
+//! the pages back with the crate's parser.
 //!
 //! Styles (builder conventions, as Pepakura and Blender's add-on): cut lines solid black; mountain
 //! folds dash-dot; valley folds dashed; folds flatter than [`SvgOptions::hide_folds_below_deg`]
@@ -9,8 +13,6 @@
 //! `legend`), so a cutting plotter's software can pick the cut layer alone.
 
 use std::io::Write;
-use svg::Document;
-use svg::node::element::{Group, Path, Rectangle, Style, Text as SvgText};
 use unfold::drawing::{Drawing, Page, Polyline, Role};
 
 /// Settings for [`write_page`].
@@ -92,23 +94,23 @@ fn push_num(d: &mut String, x: f64) {
     }
 }
 
-fn path_data(lines: &[&Polyline]) -> String {
-    let mut d = String::new();
+/// Appends the path data of `lines` (numbers only: nothing to escape).
+fn push_path_data(d: &mut String, lines: &[&Polyline]) {
+    let start = d.len();
     for l in lines {
         for (i, p) in l.points.iter().enumerate() {
-            if !d.is_empty() {
+            if d.len() > start {
                 d.push(' ');
             }
             d.push(if i == 0 { 'M' } else { 'L' });
-            push_num(&mut d, p[0]);
+            push_num(d, p[0]);
             d.push(',');
-            push_num(&mut d, p[1]);
+            push_num(d, p[1]);
         }
         if l.closed {
             d.push_str(" Z");
         }
     }
-    d
 }
 
 /// The tab fill: the stock's colour `#rrggbb` mixed half and half with a light grey, so tabs
@@ -119,8 +121,99 @@ fn tint(color: &str) -> String {
     format!("#{:02x}{:02x}{:02x}", m(c(1)), m(c(3)), m(c(5)))
 }
 
-/// The SVG document of one page.
-pub fn page_document(page: &Page, title: &str, options: &SvgOptions) -> Document {
+/// Characters XML text and attribute values escape (as the `svg` crate's writer does: quotes
+/// never occur in what is written here).
+fn push_escaped(d: &mut String, text: &str) {
+    for c in text.chars() {
+        match c {
+            '&' => d.push_str("&amp;"),
+            '<' => d.push_str("&lt;"),
+            '>' => d.push_str("&gt;"),
+            _ => d.push(c),
+        }
+    }
+}
+
+/// An element's start tag with its attributes (name, value), which must come sorted by name:
+/// the form the `svg` crate writes, so pages stay byte for byte what they were when it wrote
+/// them.
+fn push_open(d: &mut String, tag: &str, attrs: &[(&str, &str)]) {
+    debug_assert!(
+        attrs.windows(2).all(|w| w[0].0 < w[1].0),
+        "attributes sorted"
+    );
+    d.push('<');
+    d.push_str(tag);
+    for (name, value) in attrs {
+        d.push(' ');
+        d.push_str(name);
+        d.push_str("=\"");
+        push_escaped(d, value);
+        d.push('"');
+    }
+}
+
+/// A `<path>` with a class and path data, on a line of its own.
+fn push_path(d: &mut String, class: &str, lines: &[&Polyline]) {
+    d.push_str("\n<path class=\"");
+    push_escaped(d, class);
+    d.push_str("\" d=\"");
+    push_path_data(d, lines);
+    d.push_str("\"/>");
+}
+
+/// A group `<g id=..>` whose children `body` writes (each on a line of its own), or an empty
+/// `<g id=../>` when it writes nothing.
+fn push_group(d: &mut String, id: &str, body: impl FnOnce(&mut String)) {
+    d.push('\n');
+    push_open(d, "g", &[("id", id)]);
+    d.push('>');
+    let open = d.len();
+    body(d);
+    if d.len() == open {
+        d.pop();
+        d.push_str("/>");
+    } else {
+        d.push_str("\n</g>");
+    }
+}
+
+/// A `<text>` element: attributes sorted by name (class, font-size, transform, x, y), the
+/// text on a line of its own. Numbers go straight into the page (nothing in them to escape).
+fn push_text(d: &mut String, t: &unfold::drawing::Text, class: Option<&str>) {
+    let attr = |d: &mut String, name: &str, x: f64| {
+        d.push(' ');
+        d.push_str(name);
+        d.push_str("=\"");
+        push_num(d, x);
+        d.push('"');
+    };
+    d.push_str("\n<text");
+    if let Some(c) = class {
+        d.push_str(" class=\"");
+        push_escaped(d, c);
+        d.push('"');
+    }
+    attr(d, "font-size", t.size_mm);
+    if t.angle_deg.abs() > 1e-9 {
+        d.push_str(" transform=\"rotate(");
+        for (k, x) in [t.angle_deg, t.at[0], t.at[1]].into_iter().enumerate() {
+            if k > 0 {
+                d.push(' ');
+            }
+            push_num(d, x);
+        }
+        d.push_str(")\"");
+    }
+    attr(d, "x", t.at[0]);
+    attr(d, "y", t.at[1]);
+    d.push_str(">\n");
+    push_escaped(d, &t.text);
+    d.push_str("\n</text>");
+}
+
+/// The SVG text of one page (see the module docs), without the final newline.
+pub fn page_svg(page: &Page, title: &str, options: &SvgOptions) -> String {
     let css = format!(
         ".cut{{fill:none;stroke:#000;stroke-width:{cw};stroke-linejoin:round}}\
          .mountain{{fill:none;stroke:#b03a2e;stroke-width:{fw};stroke-dasharray:3,0.8,0.6,0.8}}\
@@ -139,109 +232,97 @@ pub fn page_document(page: &Page, title: &str, options: &SvgOptions) -> Document
         },
     );
     let (w, h) = (page.width_mm, page.height_mm);
-    let mut doc = Document::new()
-        .set("width", format!("{}mm", num(w)))
-        .set("height", format!("{}mm", num(h)))
-        .set("viewBox", format!("0 0 {} {}", num(w), num(h)))
-        .add(svg::node::element::Title::new(format!(
-            "{}{} page {} of {}",
-            if title.is_empty() {
-                String::new()
-            } else {
-                format!("{title}: ")
-            },
-            page.stock_name,
-            page.number,
-            page.of
-        )))
-        .add(Style::new(css));
+    // About 40 bytes per line point and text: one allocation for the page.
+    let points: usize = page.lines.iter().map(|l| l.points.len()).sum();
+    let mut d = String::with_capacity(1024 + 24 * points + 120 * page.texts.len());
+    push_open(
+        &mut d,
+        "svg",
+        &[
+            ("height", &format!("{}mm", num(h))),
+            ("viewBox", &format!("0 0 {} {}", num(w), num(h))),
+            ("width", &format!("{}mm", num(w))),
+            ("xmlns", "http://www.w3.org/2000/svg"),
+        ],
+    );
+    d.push_str(">\n<title>");
+    if !title.is_empty() {
+        push_escaped(&mut d, title);
+        d.push_str(": ");
+    }
+    push_escaped(
+        &mut d,
+        &format!("{} page {} of {}", page.stock_name, page.number, page.of),
+    );
+    d.push_str("</title>\n<style>\n");
+    push_escaped(&mut d, &css);
+    d.push_str("\n</style>");
     let by =
         |role: Role| -> Vec<&Polyline> { page.lines.iter().filter(|l| l.role == role).collect() };
     let tabs = by(Role::Tab);
     if !tabs.is_empty() {
-        doc = doc.add(
-            Group::new()
-                .set("id", "tabs")
-                .add(Path::new().set("class", "tab").set("d", path_data(&tabs))),
-        );
+        push_group(&mut d, "tabs", |d| push_path(d, "tab", &tabs));
     }
     let visible = |l: &&Polyline| {
         l.fold_deg
-            .is_none_or(|d| d.abs() >= options.hide_folds_below_deg)
+            .is_none_or(|deg| deg.abs() >= options.hide_folds_below_deg)
     };
-    let mut folds = Group::new().set("id", "folds");
-    for (role, class) in [(Role::Mountain, "mountain"), (Role::Valley, "valley")] {
-        let lines: Vec<&Polyline> = by(role).into_iter().filter(visible).collect();
-        if !lines.is_empty() {
-            folds = folds.add(Path::new().set("class", class).set("d", path_data(&lines)));
+    push_group(&mut d, "folds", |d| {
+        for (role, class) in [(Role::Mountain, "mountain"), (Role::Valley, "valley")] {
+            let lines: Vec<&Polyline> = by(role).into_iter().filter(visible).collect();
+            if !lines.is_empty() {
+                push_path(d, class, &lines);
+            }
         }
-    }
-    doc = doc.add(folds);
-    let cuts = by(Role::Cut);
-    doc = doc.add(
-        Group::new()
-            .set("id", "cuts")
-            .add(Path::new().set("class", "cut").set("d", path_data(&cuts))),
-    );
-    let mut labels = Group::new().set("id", "labels");
-    let mut legend = Group::new().set("id", "legend");
-    for t in &page.texts {
-        let mut e = SvgText::new(t.text.clone())
-            .set("x", num(t.at[0]))
-            .set("y", num(t.at[1]))
-            .set("font-size", num(t.size_mm));
-        if t.angle_deg.abs() > 1e-9 {
-            e = e.set(
-                "transform",
-                format!(
-                    "rotate({} {} {})",
-                    num(t.angle_deg),
-                    num(t.at[0]),
-                    num(t.at[1])
-                ),
+    });
+    push_group(&mut d, "cuts", |d| push_path(d, "cut", &by(Role::Cut)));
+    push_group(&mut d, "labels", |d| {
+        for t in page.texts.iter().filter(|t| t.role != Role::Legend) {
+            push_text(d, t, (t.role == Role::IslandId).then_some("island-id"));
+        }
+    });
+    push_group(&mut d, "legend", |d| {
+        for t in page.texts.iter().filter(|t| t.role == Role::Legend) {
+            push_text(d, t, Some("legend"));
+        }
+        for l in by(Role::Legend) {
+            push_path(d, "legend-line", &[l]);
+        }
+        // The stock swatch left of the legend text.
+        if page.stock_color.len() == 7 {
+            let first = page.texts.iter().find(|t| t.role == Role::Legend);
+            let (x, y) = first.map_or((10.0, h - 10.0), |t| (t.at[0] - 10.0, t.at[1]));
+            d.push('\n');
+            push_open(
+                d,
+                "rect",
+                &[
+                    ("fill", &page.stock_color),
+                    ("height", "6"),
+                    ("stroke", "#000"),
+                    ("stroke-width", "0.2"),
+                    ("width", "8"),
+                    ("x", &num(x)),
+                    ("y", &num(y - 3.5)),
+                ],
             );
+            d.push_str("/>");
         }
-        match t.role {
-            Role::IslandId => labels = labels.add(e.set("class", "island-id")),
-            Role::Legend => legend = legend.add(e.set("class", "legend")),
-            _ => labels = labels.add(e),
-        }
-    }
-    for l in by(Role::Legend) {
-        legend = legend.add(
-            Path::new()
-                .set("class", "legend-line")
-                .set("d", path_data(&[l])),
-        );
-    }
-    // The stock swatch left of the legend text.
-    if page.stock_color.len() == 7 {
-        let first = page.texts.iter().find(|t| t.role == Role::Legend);
-        let (x, y) = first.map_or((10.0, h - 10.0), |t| (t.at[0] - 10.0, t.at[1]));
-        legend = legend.add(
-            Rectangle::new()
-                .set("x", num(x))
-                .set("y", num(y - 3.5))
-                .set("width", 8)
-                .set("height", 6)
-                .set("fill", page.stock_color.clone())
-                .set("stroke", "#000")
-                .set("stroke-width", 0.2),
-        );
-    }
-    doc.add(labels).add(legend)
+    });
+    d.push_str("\n</svg>");
+    d
 }
 
 /// Writes one page as SVG.
 pub fn write_page(
-    w: impl Write,
+    mut w: impl Write,
     page: &Page,
     title: &str,
     options: &SvgOptions,
 ) -> std::io::Result<()> {
-    let mut w = w;
-    svg::write(&mut w, &page_document(page, title, options))?;
-    w.write_all(b"\n")
+    let mut text = page_svg(page, title, options);
+    text.push('\n');
+    w.write_all(text.as_bytes())
 }
 
 /// The file name of each page: `NN-<stock>-<k>.svg`, pages numbered in drawing order, the stock
@@ -398,6 +479,35 @@ mod tests {
         assert!(got.contains("width=\"100mm\"") && got.contains("viewBox=\"0 0 100 80\""));
         assert!(!got.contains("M20,20"));
         assert!(got.contains("&lt;1&gt; &amp; co"));
+    }
+
+    #[test]
+    fn pages_read_back_with_the_svg_parser() {
+        use svg::parser::Event;
+        let text = page_svg(&page(), "test <1>", &SvgOptions::default());
+        let (mut open, mut texts, mut paths) = (Vec::new(), 0, 0);
+        for event in svg::read(&text).unwrap() {
+            match event {
+                Event::Tag(name, kind, attrs) => {
+                    use svg::node::element::tag::Type;
+                    match kind {
+                        Type::Start => open.push(name.to_string()),
+                        Type::End => assert_eq!(open.pop().as_deref(), Some(name)),
+                        Type::Empty => {}
+                    }
+                    texts += usize::from(name == "text" && kind != Type::End);
+                    paths += usize::from(name == "path");
+                    if name == "path" {
+                        assert!(attrs.contains_key("class") && attrs.contains_key("d"));
+                    }
+                }
+                Event::Error(e) => panic!("{e}"),
+                _ => {}
+            }
+        }
+        assert!(open.is_empty(), "unclosed {open:?}");
+        // Two labels and a legend; tab, mountain, valley and cut paths (the flat fold hidden).
+        assert_eq!((texts, paths), (3, 4));
     }
 
     #[test]
