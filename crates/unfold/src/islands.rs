@@ -336,7 +336,6 @@ pub fn grow_islands(
     let mut island_of: Vec<u32> = (0..n as u32).collect();
     let mut slot: Vec<u32> = vec![0; n];
     let mut fold = vec![false; 3 * n];
-    let mut candidates = Vec::new();
     let mut stats = JoinStats::default();
 
     // Live edges: glued, not yet tried, between two islands of one cluster, not blocked by a
@@ -460,16 +459,15 @@ pub fn grow_islands(
             'outer: for t in &ws.corners {
                 let t = moved(&r, t);
                 let (lo, hi) = bounds(&t);
-                wb.grid.query(lo, hi, &mut candidates);
-                for &c in &candidates {
+                let hit = wb.grid.any(lo, hi, |c| {
                     let (clo, chi) = wb.boxes[c as usize];
-                    if boxes_overlap(lo, hi, clo, chi, options.eps_mm)
+                    boxes_overlap(lo, hi, clo, chi, options.eps_mm)
                         && convex_overlap(&t, &wb.corners[c as usize], options.eps_mm)
-                    {
-                        ok = false;
-                        stats.overlap += 1;
-                        break 'outer;
-                    }
+                });
+                if hit {
+                    ok = false;
+                    stats.overlap += 1;
+                    break 'outer;
                 }
             }
         }

@@ -213,8 +213,7 @@ impl State<'_> {
         if !boxes_overlap(lo, hi, w.lo, w.hi, eps) {
             return false;
         }
-        w.face_grid.query(lo, hi, &mut self.cand);
-        self.cand.iter().any(|&c| {
+        w.face_grid.any(lo, hi, |c| {
             if !match sel {
                 Sel::All(_) => true,
                 Sel::Part(_, want) => self.in_part[w.faces[c as usize] as usize] == want,
@@ -255,18 +254,10 @@ impl State<'_> {
     fn free_angle(&mut self, sel: Sel, at: DVec2, from: DVec2, cw: bool) -> f64 {
         let w = self.isl[sel.island()].as_ref().unwrap();
         let in_part = &self.in_part;
-        crate::tabs::free_angle(
-            &w.corners,
-            &w.face_grid,
-            at,
-            from,
-            cw,
-            &mut self.cand,
-            |c| match sel {
-                Sel::All(_) => true,
-                Sel::Part(_, want) => in_part[w.faces[c as usize] as usize] == want,
-            },
-        )
+        crate::tabs::free_angle(&w.corners, &w.face_grid, at, from, cw, |c| match sel {
+            Sel::All(_) => true,
+            Sel::Part(_, want) => in_part[w.faces[c as usize] as usize] == want,
+        })
     }
 
     /// The narrowest free angle (degrees) at one end of a side of length `l` that still takes
@@ -357,24 +348,24 @@ impl State<'_> {
         tabs: &mut Vec<([DVec2; 4], DVec2, DVec2)>,
     ) {
         let w = self.isl[sel.island()].as_ref().unwrap();
-        w.face_grid.query(lo, hi, &mut self.cand);
-        for &c in &self.cand {
+        w.face_grid.any(lo, hi, |c| {
             if self.takes(sel, w.faces[c as usize]) {
                 let t = w.corners[c as usize];
                 let (tlo, thi) = bounds(&t);
                 faces.push((t, tlo, thi));
             }
-        }
-        w.tab_grid.query(lo, hi, &mut self.cand);
-        for &t in &self.cand {
-            if skip.contains(&t) || !self.takes(sel, t / 3) {
-                continue;
-            }
-            if let Some((poly, _)) = &self.tab[t as usize] {
+            false
+        });
+        w.tab_grid.any(lo, hi, |t| {
+            if !skip.contains(&t)
+                && self.takes(sel, t / 3)
+                && let Some((poly, _)) = &self.tab[t as usize]
+            {
                 let (tlo, thi) = bounds(poly);
                 tabs.push((*poly, tlo, thi));
             }
-        }
+            false
+        });
     }
 
     /// Whether a tab shape of the list `near` was gathered for is clear of faces and of tabs (not
@@ -953,8 +944,7 @@ impl State<'_> {
             // Past the target's box (which holds every face box): no face box passes below.
             false
         } else if checked == 0 {
-            wt.face_grid.query(lo, hi, &mut self.cand);
-            self.cand.iter().any(|&c| {
+            wt.face_grid.any(lo, hi, |c| {
                 let u = &wt.corners[c as usize];
                 let (ulo, uhi) = bounds(u);
                 boxes_overlap(lo, hi, ulo, uhi, eps) && convex_overlap(&t, u, eps)

@@ -43,8 +43,6 @@ impl Hasher for CellHasher {
     }
 }
 
-type CellMap = HashMap<(i32, i32), Vec<u32>, BuildHasherDefault<CellHasher>>;
-
 /// A map with [`CellHasher`] (small integer keys, deterministic).
 pub type FastMap<K, V> = HashMap<K, V, BuildHasherDefault<CellHasher>>;
 /// A set with [`CellHasher`].
@@ -115,13 +113,41 @@ pub fn bounds(p: &[DVec2]) -> (DVec2, DVec2) {
     )
 }
 
-/// A uniform grid of item ids by bounding box.
+/// A uniform grid of item ids by bounding box, over the cells of a rectangle that grows as
+/// items arrive (the items of one island or one page: a bounded area).
+///
+/// Each cell holds a list of entries in insertion order (a removal moves the cell's last entry
+/// into the freed place, as `Vec::swap_remove`), linked through one pool, so inserting allocates
+/// nothing once the pool and the rectangle are large enough. Every entry also records the item's
+/// lowest cell: a query reports an item only in the first of its cells that the query covers,
+/// so each item comes once without sorting or marks.
 #[derive(Clone, Debug)]
 pub struct Grid {
     cell: f64,
     inv: f64,
-    cells: CellMap,
+    /// The rectangle of cells held: columns `x0..x0 + w`, rows `y0..y0 + h`.
+    x0: i32,
+    y0: i32,
+    w: i32,
+    h: i32,
+    /// Per cell (row by row), its first and last entry, [`NIL`] when empty.
+    first: Vec<u32>,
+    last: Vec<u32>,
+    entries: Vec<Entry>,
+    /// The first free entry of the pool (linked through `next`), or [`NIL`].
+    free: u32,
 }
+
+/// An id in one cell: the item's lowest cell (`x`, `y`) and the cell's next entry.
+#[derive(Clone, Copy, Debug)]
+struct Entry {
+    id: u32,
+    x: i32,
+    y: i32,
+    next: u32,
+}
+
+const NIL: u32 = u32::MAX;
 
 /// `floor(x)` as an i32, clamped (the libm call is a tenth of the unfolder's time otherwise).
 #[inline]
@@ -137,10 +163,18 @@ impl Grid {
         Grid {
             cell,
             inv: 1.0 / cell,
-            cells: CellMap::default(),
+            x0: 0,
+            y0: 0,
+            w: 0,
+            h: 0,
+            first: Vec::new(),
+            last: Vec::new(),
+            entries: Vec::new(),
+            free: NIL,
         }
     }
 
+    /// The cells a box covers: (x0, x1, y0, y1), inclusive.
     #[inline]
     fn range(&self, lo: DVec2, hi: DVec2) -> (i32, i32, i32, i32) {
         let c = |v: f64| floor_i32(v * self.inv);
@@ -152,41 +186,158 @@ impl Grid {
         self.cell
     }
 
+    #[inline]
+    fn index(&self, x: i32, y: i32) -> usize {
+        ((y - self.y0) as usize) * (self.w as usize) + (x - self.x0) as usize
+    }
+
+    /// Grows the rectangle to hold cells `x0..=x1` by `y0..=y1`, by at least half its size on
+    /// each side that grows (so a growing island costs amortized constant time per cell).
+    fn cover(&mut self, x0: i32, x1: i32, y0: i32, y1: i32) {
+        let (ox1, oy1) = (self.x0 + self.w - 1, self.y0 + self.h - 1);
+        if self.w > 0 && x0 >= self.x0 && x1 <= ox1 && y0 >= self.y0 && y1 <= oy1 {
+            return;
+        }
+        let (mut nx0, mut nx1, mut ny0, mut ny1) = (x0, x1, y0, y1);
+        if self.w > 0 {
+            let (gx, gy) = (self.w / 2 + 1, self.h / 2 + 1);
+            nx0 = if x0 < self.x0 {
+                x0.min(self.x0 - gx)
+            } else {
+                self.x0
+            };
+            nx1 = if x1 > ox1 { x1.max(ox1 + gx) } else { ox1 };
+            ny0 = if y0 < self.y0 {
+                y0.min(self.y0 - gy)
+            } else {
+                self.y0
+            };
+            ny1 = if y1 > oy1 { y1.max(oy1 + gy) } else { oy1 };
+        }
+        let (nw, nh) = (nx1 - nx0 + 1, ny1 - ny0 + 1);
+        let cells = nw as usize * nh as usize;
+        let mut first = vec![NIL; cells];
+        let mut last = vec![NIL; cells];
+        for y in 0..self.h {
+            let from = (y * self.w) as usize;
+            let to = ((y + self.y0 - ny0) * nw + (self.x0 - nx0)) as usize;
+            let n = self.w as usize;
+            first[to..to + n].copy_from_slice(&self.first[from..from + n]);
+            last[to..to + n].copy_from_slice(&self.last[from..from + n]);
+        }
+        (self.x0, self.y0, self.w, self.h) = (nx0, ny0, nw, nh);
+        self.first = first;
+        self.last = last;
+    }
+
     pub fn insert(&mut self, lo: DVec2, hi: DVec2, id: u32) {
         let (x0, x1, y0, y1) = self.range(lo, hi);
-        for x in x0..=x1 {
-            for y in y0..=y1 {
-                self.cells.entry((x, y)).or_default().push(id);
+        self.cover(x0, x1, y0, y1);
+        for y in y0..=y1 {
+            for x in x0..=x1 {
+                let e = Entry {
+                    id,
+                    x: x0,
+                    y: y0,
+                    next: NIL,
+                };
+                let k = if self.free != NIL {
+                    let k = self.free;
+                    self.free = self.entries[k as usize].next;
+                    self.entries[k as usize] = e;
+                    k
+                } else {
+                    self.entries.push(e);
+                    (self.entries.len() - 1) as u32
+                };
+                let c = self.index(x, y);
+                match self.last[c] {
+                    NIL => self.first[c] = k,
+                    l => self.entries[l as usize].next = k,
+                }
+                self.last[c] = k;
             }
         }
     }
 
-    /// Removes `id`, inserted with the box `lo..hi`.
+    /// Removes `id`, inserted with the box `lo..hi` (in each cell, the first entry with that
+    /// id takes the cell's last entry, as `Vec::swap_remove`).
     pub fn remove(&mut self, lo: DVec2, hi: DVec2, id: u32) {
-        let (x0, x1, y0, y1) = self.range(lo, hi);
-        for x in x0..=x1 {
-            for y in y0..=y1 {
-                if let Some(v) = self.cells.get_mut(&(x, y))
-                    && let Some(k) = v.iter().position(|&i| i == id)
-                {
-                    v.swap_remove(k);
+        let (x0, x1, y0, y1) = self.clip(self.range(lo, hi));
+        for y in y0..=y1 {
+            for x in x0..=x1 {
+                let c = self.index(x, y);
+                let mut k = self.first[c];
+                while k != NIL && self.entries[k as usize].id != id {
+                    k = self.entries[k as usize].next;
+                }
+                if k == NIL {
+                    continue;
+                }
+                // The last entry and the one before it.
+                let (mut prev, mut end) = (NIL, self.first[c]);
+                while self.entries[end as usize].next != NIL {
+                    prev = end;
+                    end = self.entries[end as usize].next;
+                }
+                if end != k {
+                    let moved = self.entries[end as usize];
+                    let e = &mut self.entries[k as usize];
+                    (e.id, e.x, e.y) = (moved.id, moved.x, moved.y);
+                }
+                match prev {
+                    NIL => self.first[c] = NIL,
+                    p => self.entries[p as usize].next = NIL,
+                }
+                self.last[c] = prev;
+                self.entries[end as usize].next = self.free;
+                self.free = end;
+            }
+        }
+    }
+
+    /// A cell range cut to the rectangle held (empty, `x0 > x1`, when apart from it).
+    #[inline]
+    fn clip(&self, (x0, x1, y0, y1): (i32, i32, i32, i32)) -> (i32, i32, i32, i32) {
+        (
+            x0.max(self.x0),
+            x1.min(self.x0 + self.w - 1),
+            y0.max(self.y0),
+            y1.min(self.y0 + self.h - 1),
+        )
+    }
+
+    /// Calls `f` with every id whose box may meet the box `lo..hi`, each once, in no particular
+    /// order, until `f` returns true; returns whether it did.
+    #[inline]
+    pub fn any(&self, lo: DVec2, hi: DVec2, mut f: impl FnMut(u32) -> bool) -> bool {
+        let (qx0, qx1, qy0, qy1) = self.range(lo, hi);
+        let (x0, x1, y0, y1) = self.clip((qx0, qx1, qy0, qy1));
+        for y in y0..=y1 {
+            for x in x0..=x1 {
+                let mut k = self.first[self.index(x, y)];
+                while k != NIL {
+                    let e = &self.entries[k as usize];
+                    // Reported in the first cell of the item the query covers.
+                    if e.x.max(qx0) == x && e.y.max(qy0) == y && f(e.id) {
+                        return true;
+                    }
+                    k = e.next;
                 }
             }
         }
+        false
     }
 
     /// Ids whose boxes may meet the box `lo..hi`, each once (in increasing order when the box
     /// spans several cells, in insertion order when one).
     pub fn query(&self, lo: DVec2, hi: DVec2, out: &mut Vec<u32>) {
         out.clear();
+        self.any(lo, hi, |id| {
+            out.push(id);
+            false
+        });
         let (x0, x1, y0, y1) = self.range(lo, hi);
-        for x in x0..=x1 {
-            for y in y0..=y1 {
-                if let Some(v) = self.cells.get(&(x, y)) {
-                    out.extend_from_slice(v);
-                }
-            }
-        }
         if x0 != x1 || y0 != y1 {
             out.sort_unstable();
             out.dedup();
@@ -229,6 +380,81 @@ mod tests {
         let a = p(&[(0.0, 0.0), (1.0, 0.0), (0.0, 1.0)]);
         let b = p(&[(1.0, 1e-13), (1.0, 1.0), (-1e-13, 1.0)]);
         assert!(!convex_overlap(&a, &b, 1e-7));
+    }
+
+    /// The grid answers as a map of cells to id lists would (the form it replaced, whose
+    /// answer order the unfolder's choices depend on), through inserts and removals that grow
+    /// its rectangle every way.
+    #[test]
+    fn grid_answers_as_a_map_of_cell_lists() {
+        let mut grid = Grid::new(2.0);
+        let mut model: HashMap<(i32, i32), Vec<u32>> = HashMap::new();
+        let mut boxes: Vec<(DVec2, DVec2)> = Vec::new();
+        let mut live: Vec<u32> = Vec::new();
+        let mut seed = 12345u64;
+        let mut rnd = move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 33) as f64 / (1u64 << 31) as f64
+        };
+        let cells = |lo: DVec2, hi: DVec2| {
+            let c = |v: f64| (v / 2.0).floor() as i32;
+            (c(lo.x), c(hi.x), c(lo.y), c(hi.y))
+        };
+        for step in 0..3000 {
+            let spread = 10.0 + step as f64 / 20.0;
+            let lo = DVec2::new(rnd() * spread - spread / 2.0, rnd() * spread - spread / 3.0);
+            let hi = lo + DVec2::new(rnd() * 5.0, rnd() * 5.0);
+            if rnd() < 0.3 && !live.is_empty() {
+                let id = live.swap_remove((rnd() * live.len() as f64) as usize);
+                let (blo, bhi) = boxes[id as usize];
+                grid.remove(blo, bhi, id);
+                let (x0, x1, y0, y1) = cells(blo, bhi);
+                for x in x0..=x1 {
+                    for y in y0..=y1 {
+                        let v = model.get_mut(&(x, y)).unwrap();
+                        let k = v.iter().position(|&i| i == id).unwrap();
+                        v.swap_remove(k);
+                    }
+                }
+            } else {
+                let id = boxes.len() as u32;
+                boxes.push((lo, hi));
+                live.push(id);
+                grid.insert(lo, hi, id);
+                let (x0, x1, y0, y1) = cells(lo, hi);
+                for x in x0..=x1 {
+                    for y in y0..=y1 {
+                        model.entry((x, y)).or_default().push(id);
+                    }
+                }
+            }
+            let (qlo, qhi) = (lo - DVec2::splat(rnd() * 3.0), hi);
+            let (x0, x1, y0, y1) = cells(qlo, qhi);
+            let mut want = Vec::new();
+            for x in x0..=x1 {
+                for y in y0..=y1 {
+                    want.extend(model.get(&(x, y)).into_iter().flatten());
+                }
+            }
+            if x0 != x1 || y0 != y1 {
+                want.sort_unstable();
+                want.dedup();
+            }
+            let mut got = Vec::new();
+            grid.query(qlo, qhi, &mut got);
+            assert_eq!(got, want, "step {step}");
+            let mut seen = Vec::new();
+            assert!(!grid.any(qlo, qhi, |id| {
+                seen.push(id);
+                false
+            }));
+            seen.sort_unstable();
+            let mut sorted = want.clone();
+            sorted.sort_unstable();
+            assert_eq!(seen, sorted, "each id once, step {step}");
+        }
     }
 
     #[test]

@@ -1014,7 +1014,6 @@ fn count_overlaps(pieces: &[Piece], eps: f64) -> usize {
         by_page.entry(p.page).or_default().push(i);
     }
     let mut count = 0;
-    let mut cand = Vec::new();
     let mut pages: Vec<_> = by_page.into_iter().collect();
     pages.sort();
     for (_, list) in pages {
@@ -1025,14 +1024,14 @@ fn count_overlaps(pieces: &[Piece], eps: f64) -> usize {
         }
         for (k, &i) in list.iter().enumerate() {
             let (lo, hi) = crate::overlap::bounds(&polys[i]);
-            grid.query(lo, hi, &mut cand);
-            for &c in &cand {
+            grid.any(lo, hi, |c| {
                 if (c as usize) > k
                     && crate::overlap::convex_overlap(&polys[i], &polys[list[c as usize]], eps)
                 {
                     count += 1;
                 }
-            }
+                false
+            });
         }
     }
     count

@@ -246,8 +246,8 @@ fn best_tab(
 ) -> Result<Tab, u32> {
     let isl = &net.islands[net.face_island[(s / 3) as usize] as usize];
     let (a, b) = net.side(s);
-    let fa = free_angle(&isl.corners, &ix.faces, a, b - a, true, cand, |_| true);
-    let fb = free_angle(&isl.corners, &ix.faces, b, a - b, false, cand, |_| true);
+    let fa = free_angle(&isl.corners, &ix.faces, a, b - a, true, |_| true);
+    let fb = free_angle(&isl.corners, &ix.faces, b, a - b, false, |_| true);
     let list = shapes(a, b, options, fa, fb);
     let mut test = |poly: &[DVec2; 4]| {
         face_hit(poly, isl, ix, eps, cand).or_else(|| {
@@ -310,17 +310,15 @@ pub fn free_angle(
     at: DVec2,
     from: DVec2,
     cw: bool,
-    cand: &mut Vec<u32>,
     take: impl Fn(u32) -> bool,
 ) -> f64 {
     let tol = 1e-6;
-    grid.query(at - DVec2::splat(tol), at + DVec2::splat(tol), cand);
     let tau = std::f64::consts::TAU;
     let base = from.to_angle();
     let mut best = std::f64::consts::PI;
-    for &c in cand.iter() {
+    grid.any(at - DVec2::splat(tol), at + DVec2::splat(tol), |c| {
         if !take(c) {
-            continue;
+            return false;
         }
         let t = &corners[c as usize];
         for k in 0..3 {
@@ -342,7 +340,8 @@ pub fn free_angle(
                 best = best.min(a);
             }
         }
-    }
+        false
+    });
     best.to_degrees()
 }
 
