@@ -10,6 +10,7 @@
 //! is. Numbers that read as another number upside down (6, 9, 66, 89, ...) get a trailing dot.
 //! Island ids are letters (A..Z, AA..), centred in the island's face with the largest incircle.
 
+use crate::overlap::Grid;
 use glam::DVec2;
 
 /// Digit advance and cap height as fractions of the font size.
@@ -222,26 +223,26 @@ pub fn number_box(p: &Placed, chars: usize) -> [DVec2; 4] {
 /// Labels already on the paper of one island, to keep new ones clear of them: text boxes
 /// (convex quadrilaterals) and discs (island ids, which fit a disc whatever their turn), in a
 /// uniform grid of 4 mm cells.
-#[derive(Default)]
 pub struct LabelSpace {
     /// Each box and its bounds.
     boxes: Vec<(Rect, DVec2, DVec2)>,
     discs: Vec<(DVec2, f64)>,
-    cells: crate::overlap::FastMap<(i32, i32), Vec<u32>>,
+    grid: Grid,
+}
+
+impl Default for LabelSpace {
+    fn default() -> Self {
+        LabelSpace {
+            boxes: Vec::new(),
+            discs: Vec::new(),
+            grid: Grid::new(CELL_MM),
+        }
+    }
 }
 
 const CELL_MM: f64 = 4.0;
 /// Clearance between two labels, mm.
 const CLEAR_MM: f64 = 0.15;
-
-fn cell_range(lo: DVec2, hi: DVec2) -> (i32, i32, i32, i32) {
-    (
-        (lo.x / CELL_MM).floor() as i32,
-        (lo.y / CELL_MM).floor() as i32,
-        (hi.x / CELL_MM).floor() as i32,
-        (hi.y / CELL_MM).floor() as i32,
-    )
-}
 
 fn bounds(q: &[DVec2]) -> (DVec2, DVec2) {
     q.iter().fold(
@@ -296,17 +297,10 @@ fn disc_meets_rect(c: DVec2, r: f64, q: &Rect, clear: f64) -> bool {
 }
 
 impl LabelSpace {
-    /// The ids in the cells around `lo`..`hi` (an id may come more than once).
-    fn nearby(&self, lo: DVec2, hi: DVec2, out: &mut Vec<u32>) {
-        out.clear();
-        let (x0, y0, x1, y1) = cell_range(lo - CLEAR_MM, hi + CLEAR_MM);
-        for x in x0..=x1 {
-            for y in y0..=y1 {
-                if let Some(list) = self.cells.get(&(x, y)) {
-                    out.extend_from_slice(list);
-                }
-            }
-        }
+    /// Calls `f` with each label that may come within the clearance of `lo`..`hi`, until it
+    /// returns true; returns whether it did.
+    fn any_near(&self, lo: DVec2, hi: DVec2, f: impl FnMut(u32) -> bool) -> bool {
+        self.grid.any(lo - CLEAR_MM, hi + CLEAR_MM, f)
     }
 
     /// Whether label `id` comes within `clear` of box `q` (bounds `lo`..`hi`).
@@ -329,60 +323,42 @@ impl LabelSpace {
         }
     }
 
-    fn insert(&mut self, lo: DVec2, hi: DVec2, id: u32) {
-        let (x0, y0, x1, y1) = cell_range(lo, hi);
-        for x in x0..=x1 {
-            for y in y0..=y1 {
-                self.cells.entry((x, y)).or_default().push(id);
-            }
-        }
-    }
-
     /// Whether a text box `q` would keep clear of every label here.
-    pub fn box_is_free(&self, q: &[DVec2; 4], scratch: &mut Vec<u32>) -> bool {
+    pub fn box_is_free(&self, q: &[DVec2; 4]) -> bool {
         let (lo, hi) = bounds(q);
         let q = &Rect::of(q);
-        self.nearby(lo, hi, scratch);
-        !scratch
-            .iter()
-            .any(|&id| self.meets_box(id, q, lo, hi, CLEAR_MM))
+        !self.any_near(lo, hi, |id| self.meets_box(id, q, lo, hi, CLEAR_MM))
     }
 
     /// How crowded a text box `q` would be: the labels here it would overlap, times 2^16, plus
     /// those it would come nearer than the clearance to. 0 when it keeps clear of all; counting
-    /// stops at `bound`.
-    pub fn box_crowding(&self, q: &[DVec2; 4], bound: usize, scratch: &mut Vec<u32>) -> usize {
+    /// may stop anywhere at or past `bound` (the labels are visited in no particular order).
+    pub fn box_crowding(&self, q: &[DVec2; 4], bound: usize) -> usize {
         let (lo, hi) = bounds(q);
         let q = &Rect::of(q);
-        self.nearby(lo, hi, scratch);
-        scratch.sort_unstable();
-        scratch.dedup();
         let mut sum = 0;
-        for &id in scratch.iter() {
+        self.any_near(lo, hi, |id| {
             if self.meets_box(id, q, lo, hi, CLEAR_MM) {
                 sum += if self.meets_box(id, q, lo, hi, 0.0) {
                     1 << 16
                 } else {
                     1
                 };
-                if sum >= bound {
-                    break;
-                }
             }
-        }
+            sum >= bound
+        });
         sum
     }
 
     /// Whether a disc would keep clear of every label here.
-    pub fn disc_is_free(&self, c: DVec2, r: f64, scratch: &mut Vec<u32>) -> bool {
-        self.nearby(c - r, c + r, scratch);
-        scratch.iter().all(|&id| {
+    pub fn disc_is_free(&self, c: DVec2, r: f64) -> bool {
+        !self.any_near(c - r, c + r, |id| {
             let id = id as usize;
             if id < DISC {
-                !disc_meets_rect(c, r, &self.boxes[id].0, CLEAR_MM)
+                disc_meets_rect(c, r, &self.boxes[id].0, CLEAR_MM)
             } else {
                 let (d, s) = self.discs[id - DISC];
-                d.distance(c) >= r + s + CLEAR_MM
+                d.distance(c) < r + s + CLEAR_MM
             }
         })
     }
@@ -391,13 +367,13 @@ impl LabelSpace {
         let (lo, hi) = bounds(&q);
         let id = self.boxes.len() as u32;
         self.boxes.push((Rect::of(&q), lo, hi));
-        self.insert(lo, hi, id);
+        self.grid.insert(lo, hi, id);
     }
 
     pub fn add_disc(&mut self, c: DVec2, r: f64) {
         let id = (DISC + self.discs.len()) as u32;
         self.discs.push((c, r));
-        self.insert(c - r, c + r, id);
+        self.grid.insert(c - r, c + r, id);
     }
 }
 
@@ -497,15 +473,10 @@ mod tests {
         };
         let first = along_side(&side);
         space.add_box(number_box(&first, 2));
-        let mut scratch = Vec::new();
-        let second = place_along_side(
-            &side,
-            |p| space.box_is_free(&number_box(p, 2), &mut scratch),
-            |_, _| 0,
-        );
+        let second = place_along_side(&side, |p| space.box_is_free(&number_box(p, 2)), |_, _| 0);
         assert!(second.at.distance(first.at) > DIGIT_WIDTH * 2.0 * 1.2);
-        assert!(space.box_is_free(&number_box(&second, 2), &mut Vec::new()));
-        assert!(!space.box_is_free(&number_box(&first, 2), &mut Vec::new()));
+        assert!(space.box_is_free(&number_box(&second, 2)));
+        assert!(!space.box_is_free(&number_box(&first, 2)));
     }
 
     #[test]

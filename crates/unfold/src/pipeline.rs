@@ -649,7 +649,6 @@ pub fn papercraft(
         .iter()
         .map(|_| LabelSpace::default())
         .collect();
-    let (mut scratch, mut scratch2) = (Vec::new(), Vec::new());
     for &i in &island_order {
         let isl = &net.islands[i];
         let m: Rigid = placements[i].motion;
@@ -806,18 +805,14 @@ pub fn papercraft(
                 .min(options.island_id_mm)
                 .max(options.min_number_mm)
         };
-        let free = |c: DVec2, size: f64, scratch: &mut Vec<u32>| {
+        let free = |c: DVec2, size: f64| {
             let at = tp(c);
-            space.disc_is_free(
-                DVec2::new(at[0], at[1]),
-                disc_radius(size, name.len()),
-                scratch,
-            )
+            space.disc_is_free(DVec2::new(at[0], at[1]), disc_radius(size, name.len()))
         };
         let (centre, size) = spots
             .iter()
             .map(|&(c, r)| (c, size_at(r)))
-            .find(|&(c, size)| free(c, size, &mut scratch))
+            .find(|&(c, size)| free(c, size))
             .or_else(|| {
                 // The smallest size, in a face or astride a fold (whose two faces give it room).
                 let (fold, partner) = (&net.fold, &gluing.partner);
@@ -845,7 +840,7 @@ pub fn papercraft(
                     .chain(folds)
                     .chain(grid)
                     .map(|c| (c, options.min_number_mm))
-                    .find(|&(c, size)| free(c, size, &mut scratch))
+                    .find(|&(c, size)| free(c, size))
             })
             .unwrap_or_else(|| {
                 let (c, r) = spots.first().copied().unwrap_or((DVec2::ZERO, 0.0));
@@ -857,10 +852,8 @@ pub fn papercraft(
             let r = &requests[q];
             let placed = place_along_side(
                 &r.side(min_mm),
-                |p| space.box_is_free(&on_page(number_box(p, r.chars)), &mut scratch),
-                |p, bound| {
-                    space.box_crowding(&on_page(number_box(p, r.chars)), bound, &mut scratch2)
-                },
+                |p| space.box_is_free(&on_page(number_box(p, r.chars))),
+                |p, bound| space.box_crowding(&on_page(number_box(p, r.chars)), bound),
             );
             space.add_box(on_page(number_box(&placed, r.chars)));
             smallest_number =
