@@ -128,6 +128,8 @@ struct State<'a> {
     shrunk: Vec<u32>,
     /// Visit marks for [`State::branch`].
     seen: Vec<u32>,
+    /// Each face's index in the island being dissolved, as it was when that began.
+    local: Vec<u32>,
     stamp: u32,
     /// Moves refused for overlapping faces: (glued side, cut fold or NONE, part size, target).
     /// The same part moved onto the same island (which only grows) overlaps again.
@@ -910,28 +912,27 @@ impl State<'_> {
     /// Whether face `f` (of the island of side `e`) overlaps the island of `e`'s partner when
     /// moved onto it along `e`. Answers are kept in `cache` while that island only grows (a
     /// blocked face stays blocked; a clear one is checked again against the new faces).
-    fn blocked(&mut self, e: u32, f: u32, cache: &mut FastMap<u32, Blocked>) -> bool {
+    fn blocked(&mut self, e: u32, f: u32, cache: &mut [Option<Blocked>]) -> bool {
         let pe = self.gluing.partner[e as usize];
         let from = self.island_of[(e / 3) as usize] as usize;
         let to = self.island_of[(pe / 3) as usize] as usize;
         let to_len = self.len(to);
-        let stale = cache.get(&e).is_none_or(|b| !self.cache_valid(e, b));
+        let ke = self.local_side(e);
+        let stale = cache[ke].as_ref().is_none_or(|b| !self.cache_valid(e, b));
         if stale {
             let (p0, p1) = self.side_of(pe);
             let (q0, q1) = self.side_of(e);
-            cache.insert(
-                e,
-                Blocked {
-                    to,
-                    shrunk: self.shrunk[to],
-                    r: join_motion(p0, p1, q0, q1),
-                    state: Default::default(),
-                    hits: Vec::new(),
-                },
-            );
+            cache[ke] = Some(Blocked {
+                to,
+                shrunk: self.shrunk[to],
+                r: join_motion(p0, p1, q0, q1),
+                state: vec![(false, 0); cache.len() / 3],
+                hits: Vec::new(),
+            });
         }
-        let b = cache.get_mut(&e).unwrap();
-        let (blocked, checked) = b.state.get(&f).copied().unwrap_or((false, 0));
+        let lf = self.local[f as usize] as usize;
+        let b = cache[ke].as_mut().unwrap();
+        let (blocked, checked) = b.state[lf];
         if blocked || checked == to_len {
             return blocked;
         }
@@ -955,7 +956,7 @@ impl State<'_> {
                 boxes_overlap(lo, hi, ulo, uhi, eps) && convex_overlap(&t, u, eps)
             })
         };
-        b.state.insert(f, (hit, to_len));
+        b.state[lf] = (hit, to_len);
         if hit {
             b.hits.push(f);
         }
@@ -969,9 +970,22 @@ impl State<'_> {
         b.to == to && b.shrunk == self.shrunk[to]
     }
 
+    /// The index of side `s` among the sides of the island being dissolved (see
+    /// [`State::local`]).
+    fn local_side(&self, s: u32) -> usize {
+        3 * self.local[(s / 3) as usize] as usize + (s % 3) as usize
+    }
+
     /// Moves branches of island `i` onto neighbours, then the rest whole; true when it is gone.
     fn dissolve(&mut self, i: usize, stats: &mut MergeStats) -> bool {
-        let mut cache: FastMap<u32, Blocked> = Default::default();
+        // Its faces only leave while it dissolves: numbered once, they index what is known
+        // about them (by side moved along, then by face).
+        let start = self.isl[i].as_ref().unwrap().faces.len();
+        for (k, &f) in self.isl[i].as_ref().unwrap().faces.iter().enumerate() {
+            self.local[f as usize] = k as u32;
+        }
+        let mut cache: Vec<Option<Blocked>> = Vec::new();
+        cache.resize_with(3 * start, || None);
         // Candidates found blocked: (glued side, cut fold, size) -> (target, its shrink count).
         let mut dead: FastMap<(u32, u32, u32), (u32, u32)> = Default::default();
         let limit = self.o.branch_faces;
@@ -1090,7 +1104,7 @@ impl State<'_> {
                 }
                 // A face already known to overlap the target along `e` blocks every part
                 // holding it.
-                if let Some(b) = cache.get(&e)
+                if let Some(b) = &cache[self.local_side(e)]
                     && self.cache_valid(e, b)
                     && b.hits.iter().any(|&h| {
                         if branch {
@@ -1160,8 +1174,9 @@ struct Blocked {
     to: usize,
     shrunk: u32,
     r: Rigid,
-    /// By face: whether it overlaps, and how many faces of `to` it was checked against.
-    state: FastMap<u32, (bool, usize)>,
+    /// By face (its index in the dissolving island, [`State::local`]): whether it overlaps,
+    /// and how many faces of `to` it was checked against.
+    state: Vec<(bool, usize)>,
     /// The faces found to overlap, in the order found.
     hits: Vec<u32>,
 }
@@ -1235,6 +1250,7 @@ pub fn merge_islands(
         closed: std::mem::take(&mut net.closed),
         in_part: vec![false; n],
         seen: vec![0; n],
+        local: vec![0; n],
         stamp: 0,
         shrunk: vec![0; net.islands.len()],
         face_fail: Default::default(),
