@@ -228,7 +228,24 @@ impl State<'_> {
         })
     }
 
-    /// Selected tabs (sides) that `poly` (in the island's frame) overlaps, skipping `skip`.
+    /// Whether `poly` (in the island's frame) overlaps a selected tab not in `skip`.
+    fn hits_tab(&self, sel: Sel, poly: &[DVec2], skip: &[u32]) -> bool {
+        let eps = self.o.eps_mm;
+        let w = self.isl[sel.island()].as_ref().unwrap();
+        let (lo, hi) = bounds(poly);
+        // Clear of the island's box (which holds every tab), `poly` is apart from every tab.
+        if hi.x < w.lo.x || hi.y < w.lo.y || lo.x > w.hi.x || lo.y > w.hi.y {
+            return false;
+        }
+        w.tab_grid.any(lo, hi, |s| {
+            !skip.contains(&s)
+                && self.takes(sel, s / 3)
+                && self.tab[s as usize].is_some_and(|(t, _)| convex_overlap(poly, &t, eps))
+        })
+    }
+
+    /// Selected tabs (sides) that `poly` (in the island's frame) overlaps, skipping `skip`, in
+    /// the grid's order (the order conflicts are placed again in).
     fn hit_tabs(&mut self, sel: Sel, poly: &[DVec2], skip: &[u32], out: &mut Vec<u32>) {
         let eps = self.o.eps_mm;
         let w = self.isl[sel.island()].as_ref().unwrap();
@@ -594,9 +611,9 @@ impl State<'_> {
                     continue;
                 }
                 let poly = moved(&r, &self.tab[s as usize].unwrap().0);
-                hits.clear();
-                self.hit_tabs(Sel::All(to), &poly, &removed, &mut hits);
-                if !hits.is_empty() || self.hits_face(Sel::All(to), &poly) {
+                if self.hits_tab(Sel::All(to), &poly, &removed)
+                    || self.hits_face(Sel::All(to), &poly)
+                {
                     conflicts.push(s);
                 }
             }
@@ -618,21 +635,24 @@ impl State<'_> {
             let mut skip = removed.clone();
             skip.extend_from_slice(&conflicts);
             let todo: Vec<u32> = conflicts.iter().chain(&new_cuts).copied().collect();
+            // Each edge's two sides with their shapes, and what each side's shapes could meet
+            // (gathered on first use).
+            type Sides = ([(u32, Loc, crate::tabs::Shapes); 2], [Option<Near>; 2]);
+            let mut edges: Vec<Sides> = Vec::with_capacity(todo.len());
+            // The lowest tabs of every edge first: when none of an edge's has room, no tab has,
+            // and the move is refused before any tab is placed (tabs placed for other edges
+            // play no part in this test, so its answer is the same whenever it is asked).
             for &c in &todo {
                 let pc = self.gluing.partner[c as usize];
-                let mut best: Option<(Loc, u32, [DVec2; 4], f64)> = None;
-                let mut sides: Vec<(u32, Loc, crate::tabs::Shapes)> = Vec::with_capacity(2);
-                for s in [c, pc] {
-                    let loc = self.locate(m, s);
-                    let (a, b) = self.side_at(m, s);
-                    let fa = self.free_at(m, loc, a, b - a, true);
-                    let fb = self.free_at(m, loc, b, a - b, false);
-                    let tabs = self.o.tabs;
-                    sides.push((s, loc, shapes(a, b, &tabs, fa, fb)));
-                }
-                // What each side's shapes could meet, gathered on first use.
+                let side = |st: &mut Self, s: u32| {
+                    let loc = st.locate(m, s);
+                    let (a, b) = st.side_at(m, s);
+                    let fa = st.free_at(m, loc, a, b - a, true);
+                    let fb = st.free_at(m, loc, b, a - b, false);
+                    (s, loc, shapes(a, b, &st.o.tabs, fa, fb))
+                };
+                let sides = [side(self, c), side(self, pc)];
                 let mut nears: [Option<Near>; 2] = [None, None];
-                // The lowest tabs first: when none of them has room, no tab has.
                 let mut any = false;
                 'low: for (k, (_, loc, list)) in sides.iter().enumerate() {
                     let Some(low) = list.last().map(|x| x.1) else {
@@ -655,6 +675,11 @@ impl State<'_> {
                     stats.refused_tabs += 1;
                     return false;
                 }
+                edges.push((sides, nears));
+            }
+            // Then each edge's best tab, clear of those placed before it.
+            for (sides, nears) in &mut edges {
+                let mut best: Option<(Loc, u32, [DVec2; 4], f64)> = None;
                 for (k, (s, loc, list)) in sides.iter().enumerate() {
                     let (s, loc) = (*s, *loc);
                     for &(poly, height) in list.iter() {
