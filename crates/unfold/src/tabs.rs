@@ -304,6 +304,12 @@ struct IslandIndex {
 /// The free angle outside the faces `corners` (found through `grid`; `take` says which count)
 /// at point `at`, turning from direction `from` clockwise (`cw`) or counter-clockwise to the
 /// nearest face side there, degrees, at most 180.
+///
+/// Each face side leaving `at` is an angle `atan2` away from `from`; the smallest (above
+/// 1e-12 radians) wins. Sides clearly more than half a turn away, or clearly further than the
+/// nearest found so far (by the sign of a cross product, with a margin of 1e-9 radians, far
+/// above the rounding of the angles), cannot win and skip the `atan2`: the answer is the same
+/// to the bit.
 pub fn free_angle(
     corners: &[[DVec2; 3]],
     grid: &Grid,
@@ -314,8 +320,14 @@ pub fn free_angle(
 ) -> f64 {
     let tol = 1e-6;
     let tau = std::f64::consts::TAU;
-    let base = from.to_angle();
+    // The direction of `from`, once a side needs it.
+    let mut base: Option<f64> = None;
+    // Positive for directions less than half a turn from `from` the way it turns.
+    let turn = if cw { -1.0 } else { 1.0 };
+    let margin = 1e-9;
+    let from_len = from.length();
     let mut best = std::f64::consts::PI;
+    let mut best_dir: Option<DVec2> = None;
     grid.any(at - DVec2::splat(tol), at + DVec2::splat(tol), |c| {
         if !take(c) {
             return false;
@@ -326,6 +338,16 @@ pub fn free_angle(
                 continue;
             }
             for d in [t[(k + 1) % 3] - t[k], t[(k + 2) % 3] - t[k]] {
+                let d_len = d.length();
+                if turn * from.perp_dot(d) < -margin * from_len * d_len {
+                    continue;
+                }
+                if let Some(b) = best_dir
+                    && turn * b.perp_dot(d) > margin * b.length() * d_len
+                {
+                    continue;
+                }
+                let base = *base.get_or_insert_with(|| from.to_angle());
                 let mut a = if cw {
                     base - d.to_angle()
                 } else {
@@ -337,7 +359,10 @@ pub fn free_angle(
                 while a > tau {
                     a -= tau;
                 }
-                best = best.min(a);
+                if a < best {
+                    best = a;
+                    best_dir = Some(d);
+                }
             }
         }
         false
