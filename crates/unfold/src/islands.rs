@@ -169,7 +169,9 @@ struct Work {
     faces: Vec<u32>,
     corners: Vec<[DVec2; 3]>,
     boxes: Vec<(DVec2, DVec2)>,
-    grid: Grid,
+    /// The faces by box, once there are [`GRID_FROM`] of them (a scan of `boxes` is quicker
+    /// for fewer).
+    grid: Option<Grid>,
     /// Bounding box, and the convex hull when known (it is only needed once the box is larger
     /// than the page).
     lo: DVec2,
@@ -177,7 +179,38 @@ struct Work {
     hull: Option<Vec<DVec2>>,
 }
 
+/// Islands of at least this many faces find their faces near a box through a grid.
+const GRID_FROM: usize = 16;
+
 impl Work {
+    /// Whether `f` holds for a face whose box may meet `lo..hi` (each face asked at most once).
+    fn any_near(&self, lo: DVec2, hi: DVec2, f: impl FnMut(u32) -> bool) -> bool {
+        match &self.grid {
+            Some(g) => g.any(lo, hi, f),
+            None => (0..self.faces.len() as u32).any(f),
+        }
+    }
+
+    /// Adds a face (its id is the next slot) to the lists and the grid, which is built once the
+    /// island is large enough.
+    fn push(&mut self, face: u32, t: [DVec2; 3], cell: f64) {
+        let (lo, hi) = bounds(&t);
+        self.faces.push(face);
+        self.corners.push(t);
+        self.boxes.push((lo, hi));
+        match &mut self.grid {
+            Some(g) => g.insert(lo, hi, (self.faces.len() - 1) as u32),
+            None if self.faces.len() >= GRID_FROM => {
+                let mut g = Grid::with_capacity(cell, 2 * self.boxes.len());
+                for (k, &(lo, hi)) in self.boxes.iter().enumerate() {
+                    g.insert(lo, hi, k as u32);
+                }
+                self.grid = Some(g);
+            }
+            None => {}
+        }
+    }
+
     fn hull(&mut self) -> &[DVec2] {
         if self.hull.is_none() {
             let pts: Vec<DVec2> = self.corners.iter().flatten().copied().collect();
@@ -319,14 +352,12 @@ pub fn grow_islands(
         .map(|f| {
             let [a, b, c] = faces[f].map(|v| pos[v as usize]);
             let t = place_face(a, b, c);
-            let mut grid = Grid::new(cell);
             let (lo, hi) = bounds(&t);
-            grid.insert(lo, hi, 0);
             Some(Work {
                 faces: vec![f as u32],
                 corners: vec![t],
                 boxes: vec![(lo, hi)],
-                grid,
+                grid: None,
                 lo,
                 hi,
                 hull: None,
@@ -459,7 +490,7 @@ pub fn grow_islands(
             'outer: for t in &ws.corners {
                 let t = moved(&r, t);
                 let (lo, hi) = bounds(&t);
-                let hit = wb.grid.any(lo, hi, |c| {
+                let hit = wb.any_near(lo, hi, |c| {
                     let (clo, chi) = wb.boxes[c as usize];
                     boxes_overlap(lo, hi, clo, chi, options.eps_mm)
                         && convex_overlap(&t, &wb.corners[c as usize], options.eps_mm)
@@ -527,15 +558,9 @@ pub fn grow_islands(
         wb.hi = j_hi;
         wb.hull = j_hull;
         for (&face, t) in ws.faces.iter().zip(&ws.corners) {
-            let t = moved(&r, t);
-            let id = wb.faces.len() as u32;
-            let (lo, hi) = bounds(&t);
-            wb.grid.insert(lo, hi, id);
             island_of[face as usize] = big as u32;
-            slot[face as usize] = id;
-            wb.faces.push(face);
-            wb.corners.push(t);
-            wb.boxes.push((lo, hi));
+            slot[face as usize] = wb.faces.len() as u32;
+            wb.push(face, moved(&r, t), cell);
         }
         fold[h as usize] = true;
         fold[p as usize] = true;

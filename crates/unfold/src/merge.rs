@@ -488,12 +488,14 @@ impl State<'_> {
         ok
     }
 
-    /// The faces beyond fold side `g` (its face's side of the fold), by the island's folds.
-    fn branch(&mut self, g: u32) -> Vec<u32> {
+    /// The faces beyond fold side `g` (its face's side of the fold), by the island's folds, into
+    /// `out`.
+    fn branch(&mut self, g: u32, out: &mut Vec<u32>) {
         self.stamp += 1;
         let stamp = self.stamp;
         let pg = self.gluing.partner[g as usize];
-        let mut out = vec![g / 3];
+        out.clear();
+        out.push(g / 3);
         self.seen[(g / 3) as usize] = stamp;
         self.seen[(pg / 3) as usize] = stamp;
         let mut k = 0;
@@ -512,7 +514,6 @@ impl State<'_> {
                 }
             }
         }
-        out
     }
 
     fn check_and_commit(
@@ -915,9 +916,9 @@ impl State<'_> {
         true
     }
 
-    /// Cut sides of island `i`'s faces whose partner lies in another island.
-    fn outer_sides(&self, i: usize, faces: &[u32]) -> Vec<u32> {
-        let mut out = Vec::new();
+    /// Cut sides of island `i`'s faces whose partner lies in another island, into `out`.
+    fn outer_sides(&self, i: usize, faces: &[u32], out: &mut Vec<u32>) {
+        out.clear();
         for &f in faces {
             for k in 0..3 {
                 let s = 3 * f + k;
@@ -931,7 +932,6 @@ impl State<'_> {
                 }
             }
         }
-        out
     }
 
     /// Whether face `f` (of the island of side `e`) overlaps the island of `e`'s partner when
@@ -1014,20 +1014,30 @@ impl State<'_> {
         // Candidates found blocked: (glued side, cut fold, size) -> (target, its shrink count).
         let mut dead: FastMap<(u32, u32, u32), (u32, u32)> = Default::default();
         let limit = self.o.branch_faces;
+        // Buffers kept from round to round.
+        let (mut faces, mut parent, mut order, mut tin, mut size, mut visited, mut stack) =
+            (vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
+        let (mut cands, mut big, mut outer, mut part) = (vec![], vec![], vec![], vec![]);
         loop {
             let Some(w) = self.isl[i].as_ref() else {
                 return true;
             };
-            let faces = w.faces.clone();
+            faces.clear();
+            faces.extend_from_slice(&w.faces);
             let m = faces.len();
             // The fold tree from slot 0: parent fold side (in the child), preorder, subtree sizes.
-            let mut parent: Vec<u32> = vec![NONE; m];
-            let mut order: Vec<u32> = Vec::with_capacity(m);
-            let mut tin = vec![0usize; m];
-            let mut size = vec![1usize; m];
+            parent.clear();
+            parent.resize(m, NONE);
+            order.clear();
+            tin.clear();
+            tin.resize(m, 0usize);
+            size.clear();
+            size.resize(m, 1usize);
             {
-                let mut visited = vec![false; m];
-                let mut stack = vec![0u32];
+                visited.clear();
+                visited.resize(m, false);
+                stack.clear();
+                stack.push(0u32);
                 visited[0] = true;
                 while let Some(k) = stack.pop() {
                     tin[k as usize] = order.len();
@@ -1058,10 +1068,12 @@ impl State<'_> {
             // Candidate moves, whole island first, then the smallest branches (up to `limit`
             // faces) containing the face of the glued side: (branch, size, e, fold side).
             // Packed into one integer each (`pack`), which sorts as the tuple does, faster.
-            let mut cands: Vec<u128> = Vec::new();
+            cands.clear();
             // Slots whose subtree leaves at most `limit` faces outside it.
-            let big: Vec<usize> = (1..m).filter(|&k| m - size[k] <= limit).collect();
-            for e in self.outer_sides(i, &faces) {
+            big.clear();
+            big.extend((1..m).filter(|&k| m - size[k] <= limit));
+            self.outer_sides(i, &faces, &mut outer);
+            for &e in &outer {
                 cands.push(pack(false, m, e, NONE));
                 let se = self.slot[(e / 3) as usize] as usize;
                 let te = tin[se];
@@ -1117,13 +1129,12 @@ impl State<'_> {
                 {
                     continue;
                 }
-                let bfs;
-                let part: &[u32] = if branch {
-                    bfs = self.branch(g);
-                    &bfs
+                if branch {
+                    self.branch(g, &mut part);
                 } else {
-                    &faces
-                };
+                    part.clear();
+                    part.extend_from_slice(&faces);
+                }
                 if moved.is_some() && (part.len() != size || !part.contains(&(e / 3))) {
                     continue;
                 }
@@ -1142,7 +1153,7 @@ impl State<'_> {
                     dead.insert(memo, (to, self.shrunk[to as usize]));
                     continue;
                 }
-                for &f in part {
+                for &f in &part {
                     if self.blocked(e, f, &mut cache) {
                         dead.insert(memo, (to, self.shrunk[to as usize]));
                         continue 'cands;
@@ -1154,7 +1165,7 @@ impl State<'_> {
                     }
                     continue;
                 }
-                if self.try_move(e, Some((g, part)), true, stats) {
+                if self.try_move(e, Some((g, &part)), true, stats) {
                     moved = Some(size);
                 }
             }
@@ -1236,14 +1247,14 @@ pub fn merge_islands(
         .iter()
         .zip(island_tabs)
         .map(|(i, sides)| {
-            let mut face_grid = Grid::new(cell);
+            let mut face_grid = Grid::with_capacity(cell, i.faces.len());
             let mut pts: Vec<DVec2> = Vec::with_capacity(3 * i.faces.len());
             for (k, t) in i.corners.iter().enumerate() {
                 let (lo, hi) = bounds(t);
                 face_grid.insert(lo, hi, k as u32);
                 pts.extend_from_slice(t);
             }
-            let mut tab_grid = Grid::new(cell);
+            let mut tab_grid = Grid::with_capacity(cell, sides.len());
             for &s in &sides {
                 let poly = tab[s as usize].unwrap().0;
                 let (lo, hi) = bounds(&poly);

@@ -174,6 +174,13 @@ impl Grid {
         }
     }
 
+    /// A grid for about `items` items (each in a cell or two): room made at once.
+    pub fn with_capacity(cell: f64, items: usize) -> Grid {
+        let mut g = Grid::new(cell);
+        g.entries.reserve(2 * items);
+        g
+    }
+
     /// The cells a box covers: (x0, x1, y0, y1), inclusive.
     #[inline]
     fn range(&self, lo: DVec2, hi: DVec2) -> (i32, i32, i32, i32) {

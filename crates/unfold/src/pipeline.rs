@@ -1010,7 +1010,7 @@ fn count_overlaps(pieces: &[Piece], eps: f64) -> usize {
     let mut pages: Vec<_> = by_page.into_iter().collect();
     pages.sort();
     for (_, list) in pages {
-        let mut grid = crate::overlap::Grid::new(5.0);
+        let mut grid = crate::overlap::Grid::with_capacity(5.0, list.len());
         for (k, &i) in list.iter().enumerate() {
             let (lo, hi) = crate::overlap::bounds(&polys[i]);
             grid.insert(lo, hi, k as u32);

@@ -148,15 +148,20 @@ pub fn shapes(a: DVec2, b: DVec2, options: &TabOptions, free_a: f64, free_b: f64
     let (sa, sb) = (steep(free_a), steep(free_b));
     let u = (b - a) / l;
     let n = DVec2::new(u.y, -u.x);
-    let mut hs: Vec<f64> = HEIGHTS
-        .iter()
-        .map(|&f| f * full)
-        .filter(|&h| h >= lowest - 1e-9)
-        .collect();
-    if hs.last().is_some_and(|&h| h > lowest + 1e-9) {
-        hs.push(lowest);
+    // The heights, tallest first, ending at the lowest.
+    let mut hs = [0.0f64; HEIGHTS.len() + 1];
+    let mut nh = 0;
+    for h in HEIGHTS.iter().map(|&f| f * full) {
+        if h >= lowest - 1e-9 {
+            hs[nh] = h;
+            nh += 1;
+        }
     }
-    for h in hs {
+    if nh > 0 && hs[nh - 1] > lowest + 1e-9 {
+        hs[nh] = lowest;
+        nh += 1;
+    }
+    for &h in &hs[..nh] {
         let before = out.list.len();
         for &x in &ca[..na] {
             for &y in &cb[..nb] {
@@ -414,7 +419,7 @@ pub fn place_tabs(
         .islands
         .iter()
         .map(|isl| {
-            let mut g = Grid::new(cell);
+            let mut g = Grid::with_capacity(cell, isl.corners.len());
             for (k, t) in isl.corners.iter().enumerate() {
                 let (lo, hi) = bounds(t);
                 g.insert(lo, hi, k as u32);
