@@ -132,16 +132,49 @@ pub fn heights(l: f64, options: &TabOptions) -> (f64, f64) {
 /// at a height none of those reach (a short side) ends of 75 and 90 degrees where the free
 /// angle allows. Each comes with its height.
 pub fn shapes(a: DVec2, b: DVec2, options: &TabOptions, free_a: f64, free_b: f64) -> Shapes {
+    let mut out = Shapes { list: Vec::new() };
+    each_shape(a, b, options, free_a, free_b, |poly, h| {
+        if out.list.is_empty() {
+            out.list.reserve(HEIGHTS.len() * 8);
+        }
+        out.list.push((poly, h));
+        false
+    });
+    out
+}
+
+/// The first of the [`shapes`] (without making the others), if any.
+pub fn first_shape(
+    a: DVec2,
+    b: DVec2,
+    options: &TabOptions,
+    free_a: f64,
+    free_b: f64,
+) -> Option<([DVec2; 4], f64)> {
+    let mut first = None;
+    each_shape(a, b, options, free_a, free_b, |poly, h| {
+        first = Some((poly, h));
+        true
+    });
+    first
+}
+
+/// Calls `f` with each of the [`shapes`] in their order until it returns true.
+fn each_shape(
+    a: DVec2,
+    b: DVec2,
+    options: &TabOptions,
+    free_a: f64,
+    free_b: f64,
+    mut f: impl FnMut([DVec2; 4], f64) -> bool,
+) {
     let l = (b - a).length();
     if l <= 0.0 {
-        return Shapes { list: Vec::new() };
+        return;
     }
     let (full, lowest) = heights(l, options);
     let (aa, na) = end_angles(free_a);
     let (ab, nb) = end_angles(free_b);
-    let mut out = Shapes {
-        list: Vec::with_capacity(HEIGHTS.len() * na * nb),
-    };
     let cot = |d: f64| 1.0 / d.to_radians().tan();
     let (ca, cb) = (aa.map(cot), ab.map(cot));
     let steep = |free: f64| STEEP.map(|d| if d < free - 0.5 { cot(d) } else { f64::NAN });
@@ -161,30 +194,33 @@ pub fn shapes(a: DVec2, b: DVec2, options: &TabOptions, free_a: f64, free_b: f64
         hs[nh] = lowest;
         nh += 1;
     }
+    let shape = |h: f64, x: f64, y: f64| [a, b, b + h * n - h * y * u, a + h * n + h * x * u];
     for &h in &hs[..nh] {
-        let before = out.list.len();
+        let mut any = false;
         for &x in &ca[..na] {
             for &y in &cb[..nb] {
                 if l - h * (x + y) < 0.1 * l {
                     continue;
                 }
-                out.list
-                    .push(([a, b, b + h * n - h * y * u, a + h * n + h * x * u], h));
+                any = true;
+                if f(shape(h, x, y), h) {
+                    return;
+                }
             }
         }
-        if out.list.len() == before {
+        if !any {
             for &x in sa.iter().filter(|x| !x.is_nan()) {
                 for &y in sb.iter().filter(|y| !y.is_nan()) {
                     if l - h * (x + y) < 0.1 * l {
                         continue;
                     }
-                    out.list
-                        .push(([a, b, b + h * n - h * y * u, a + h * n + h * x * u], h));
+                    if f(shape(h, x, y), h) {
+                        return;
+                    }
                 }
             }
         }
     }
-    out
 }
 
 /// The tab shapes of [`shapes`], best first (a short list on the heap: a fixed array of every
@@ -253,7 +289,6 @@ fn best_tab(
     let (a, b) = net.side(s);
     let fa = free_angle(&isl.corners, &ix.faces, a, b - a, true, |_| true);
     let fb = free_angle(&isl.corners, &ix.faces, b, a - b, false, |_| true);
-    let list = shapes(a, b, options, fa, fb);
     let mut test = |poly: &[DVec2; 4]| {
         face_hit(poly, isl, ix, eps, cand).or_else(|| {
             if with_tabs {
@@ -263,17 +298,25 @@ fn best_tab(
             }
         })
     };
+    // The first shape alone (it usually fits), then the whole list.
+    let Some((first, height)) = first_shape(a, b, options, fa, fb) else {
+        return Err(s / 3);
+    };
+    let blocker = match test(&first) {
+        None => {
+            return Ok(Tab {
+                side: s,
+                polygon: first,
+                height,
+            });
+        }
+        Some(f) => f,
+    };
+    let list = shapes(a, b, options, fa, fb);
     let tab = |k: usize| Tab {
         side: s,
         polygon: list[k].0,
         height: list[k].1,
-    };
-    let Some(first) = list.first() else {
-        return Err(s / 3);
-    };
-    let blocker = match test(&first.0) {
-        None => return Ok(tab(0)),
-        Some(f) => f,
     };
     // The lowest tabs next: when none of them fits, none does.
     let low = list[list.len() - 1].1;
