@@ -24,6 +24,7 @@ use crate::weights::WeightOptions;
 use glam::{DVec2, DVec3};
 use mesh::Mesh;
 use progress::Progress;
+use rayon::prelude::*;
 use std::collections::HashMap;
 
 /// How model millimetres become paper millimetres.
@@ -633,245 +634,36 @@ pub fn papercraft(
             texts: Vec::new(),
         });
     }
+    // Each page's islands drawn in page order (one label space per page), the pages in
+    // parallel; pieces and figures gathered in page order, as one loop over the islands in page
+    // order would give them.
+    let ctx = DrawContext {
+        net: &net,
+        gluing: &gluing,
+        placements: &placements,
+        page: &page,
+        tab_of: &tab_of,
+        number: &number,
+        island_name: &island_name,
+        options,
+    };
+    let drawn: Vec<DrawnPage> = drawing
+        .pages
+        .par_iter_mut()
+        .zip(&pages)
+        .map(|(out, pl)| draw_page(&ctx, &pl.islands, out))
+        .collect();
     let mut pieces = Vec::new();
     let mut smallest_number: Option<f64> = None;
     let (mut folds, mut flat_folds) = (0, 0);
-    let fold_role = |deg: f64| {
-        if deg >= 0.0 {
-            Role::Mountain
-        } else {
-            Role::Valley
-        }
-    };
-    let mut requests: Vec<NumberRequest> = Vec::new();
-    let mut spaces: Vec<LabelSpace> = drawing
-        .pages
-        .iter()
-        .map(|_| LabelSpace::default())
-        .collect();
-    for &i in &island_order {
-        let isl = &net.islands[i];
-        let m: Rigid = placements[i].motion;
-        let pg = placements[i].page;
-        let page_out = &mut drawing.pages[pg];
-        let tp = |p: DVec2| to_page(m.apply(p), &page);
-        // Cut loops.
-        for lp in cut_loops(&net, &gluing, i, &tab_of) {
-            page_out.lines.push(Polyline {
-                role: Role::Cut,
-                points: lp.iter().map(|&p| tp(p)).collect(),
-                closed: true,
-                fold_deg: None,
-            });
-        }
-        // Per face, the band along its sides that its own edge numbers take, mm.
-        let mut number_band = vec![0.0f64; isl.faces.len()];
-        for (k, &f) in isl.faces.iter().enumerate() {
-            let t = isl.corners[k];
-            pieces.push(Piece {
-                page: pg,
-                island: i,
-                kind: PieceKind::Face(f),
-                polygon: t.iter().map(|&p| tp(p)).collect(),
-            });
-            for c in 0..3u32 {
-                let h = 3 * f + c;
-                let p = gluing.partner[h as usize];
-                let (a, b) = (t[c as usize], t[((c + 1) % 3) as usize]);
-                let deg = gluing.fold_angle[h as usize].to_degrees();
-                if net.fold[h as usize] || net.closed[h as usize] {
-                    if h < p {
-                        folds += 1;
-                        if deg.abs() < 0.5 {
-                            flat_folds += 1;
-                        }
-                        page_out.lines.push(Polyline {
-                            role: fold_role(deg),
-                            points: vec![tp(a), tp(b)],
-                            closed: false,
-                            fold_deg: Some(deg),
-                        });
-                    }
-                    continue;
-                }
-                if p == NONE {
-                    continue;
-                }
-                let text = edge_number_text(number[&h.min(p)]);
-                let chars = text.len();
-                let len = (b - a).length();
-                let request = if let Some(tab) = tab_of.get(&h) {
-                    page_out.lines.push(Polyline {
-                        role: Role::Tab,
-                        points: tab.iter().map(|&q| tp(q)).collect(),
-                        closed: true,
-                        fold_deg: None,
-                    });
-                    page_out.lines.push(Polyline {
-                        role: fold_role(deg),
-                        points: vec![tp(a), tp(b)],
-                        closed: false,
-                        fold_deg: Some(deg),
-                    });
-                    pieces.push(Piece {
-                        page: pg,
-                        island: i,
-                        kind: PieceKind::Tab(h),
-                        polygon: tab.iter().map(|&q| tp(q)).collect(),
-                    });
-                    let u = (a - b) / len.max(1e-12);
-                    let tab_max = options.number_mm.min(
-                        0.8 * (tab[3] - tab[0]).dot(u.perp()).abs() / crate::labels::CAP_HEIGHT,
-                    );
-                    NumberRequest {
-                        text: page_out.texts.len(),
-                        face: None,
-                        poly: *tab,
-                        corners: 4,
-                        o: b,
-                        u,
-                        len,
-                        chars,
-                        max: tab_max.max(options.min_number_mm),
-                    }
-                } else {
-                    NumberRequest {
-                        text: page_out.texts.len(),
-                        face: Some(k),
-                        poly: [t[0], t[1], t[2], t[2]],
-                        corners: 3,
-                        o: a,
-                        u: (b - a) / len.max(1e-12),
-                        len,
-                        chars,
-                        max: options.number_mm,
-                    }
-                };
-                requests.push(request);
-                // Placed below, once every number of the island is known.
-                page_out.texts.push(Text {
-                    role: Role::Number,
-                    text,
-                    at: [0.0, 0.0],
-                    angle_deg: 0.0,
-                    size_mm: 0.0,
-                    side: Some(h),
-                });
-            }
-        }
-        // Edge numbers clear of each other: the most cramped first (smallest size that fits its
-        // face or tab alone), each at the best place along its side whose box keeps clear of
-        // the numbers placed before it.
-        let min_mm = options.min_number_mm;
-        let alone: Vec<f64> = requests
-            .iter()
-            .map(|r| along_side(&r.side(min_mm)).size)
-            .collect();
-        let mut order: Vec<usize> = (0..requests.len()).collect();
-        order.sort_by(|&x, &y| alone[x].total_cmp(&alone[y]).then(x.cmp(&y)));
-        // Kept in page coordinates: labels of neighbouring islands must keep clear too.
-        let space = &mut spaces[pg];
-        let on_page = |q: [DVec2; 4]| {
-            q.map(|p| {
-                let x = tp(p);
-                DVec2::new(x[0], x[1])
-            })
+    for d in drawn {
+        pieces.extend(d.pieces);
+        smallest_number = match (smallest_number, d.smallest_number) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
         };
-        // The band each face's own numbers take along its sides, at the sizes they would
-        // take alone.
-        for (r, &size) in requests.iter().zip(&alone) {
-            if let Some(k) = r.face {
-                number_band[k] = number_band[k].max(crate::labels::band(size) + 0.2 * size);
-            }
-        }
-        // The island id first (the numbers can slide and shrink around it): in the face with
-        // the largest incircle clear of the face's own edge numbers
-        // (the incircle less the band they take along the sides), among the faces where it
-        // also keeps clear of every label on the page, largest first; where no face has room
-        // at the size its incircle allows, the first face with room at the smallest size.
-        let mut spots: Vec<(DVec2, f64)> = isl
-            .corners
-            .iter()
-            .zip(&number_band)
-            .map(|(t, &band)| {
-                let (c, r) = incircle(t);
-                (c, r - band)
-            })
-            .collect();
-        spots.sort_by(|x, y| y.1.total_cmp(&x.1));
-        let name = &island_name[i];
-        let size_at = |r: f64| {
-            size_in_circle(r, name.len())
-                .min(options.island_id_mm)
-                .max(options.min_number_mm)
-        };
-        let free = |c: DVec2, size: f64| {
-            let at = tp(c);
-            space.disc_is_free(DVec2::new(at[0], at[1]), disc_radius(size, name.len()))
-        };
-        let (centre, size) = spots
-            .iter()
-            .map(|&(c, r)| (c, size_at(r)))
-            .find(|&(c, size)| free(c, size))
-            .or_else(|| {
-                // The smallest size, in a face or astride a fold (whose two faces give it room).
-                let (fold, partner) = (&net.fold, &gluing.partner);
-                let folds = isl.faces.iter().enumerate().flat_map(|(k, &f)| {
-                    (0..3u32).filter_map(move |c| {
-                        let h = (3 * f + c) as usize;
-                        (fold[h] && (h as u32) < partner[h]).then(|| {
-                            let t = isl.corners[k];
-                            0.5 * (t[c as usize] + t[((c + 1) % 3) as usize])
-                        })
-                    })
-                });
-                // Then anywhere on the island's faces (a grid of points in each).
-                let grid = isl.corners.iter().flat_map(|t| {
-                    (1..6).flat_map(move |i| {
-                        (1..6 - i).map(move |j| {
-                            let (a, b) = (i as f64 / 6.0, j as f64 / 6.0);
-                            t[0] + a * (t[1] - t[0]) + b * (t[2] - t[0])
-                        })
-                    })
-                });
-                spots
-                    .iter()
-                    .map(|&(c, _)| c)
-                    .chain(folds)
-                    .chain(grid)
-                    .map(|c| (c, options.min_number_mm))
-                    .find(|&(c, size)| free(c, size))
-            })
-            .unwrap_or_else(|| {
-                let (c, r) = spots.first().copied().unwrap_or((DVec2::ZERO, 0.0));
-                (c, size_at(r))
-            });
-        let c = tp(centre);
-        space.add_disc(DVec2::new(c[0], c[1]), disc_radius(size, name.len()));
-        for &q in &order {
-            let r = &requests[q];
-            let placed = place_along_side(
-                &r.side(min_mm),
-                |p| space.box_is_free(&on_page(number_box(p, r.chars))),
-                |p, bound| space.box_crowding(&on_page(number_box(p, r.chars)), bound),
-            );
-            space.add_box(on_page(number_box(&placed, r.chars)));
-            smallest_number =
-                Some(smallest_number.map_or(placed.size, |s: f64| s.min(placed.size)));
-            let text = &mut page_out.texts[r.text];
-            text.at = tp(placed.at);
-            text.angle_deg = page_angle(m.rotate(placed.dir));
-            text.size_mm = placed.size;
-        }
-        requests.clear();
-        page_out.texts.push(Text {
-            role: Role::IslandId,
-            text: name.clone(),
-            at: [c[0], c[1] + 0.5 * crate::labels::CAP_HEIGHT * size],
-            angle_deg: 0.0,
-            size_mm: size,
-            side: None,
-        });
+        folds += d.folds;
+        flat_folds += d.flat_folds;
     }
     progress.advance(1);
     stage_ms.push(("drawing", clock.elapsed().as_secs_f64() * 1e3));
@@ -996,6 +788,283 @@ pub fn papercraft(
     })
 }
 
+/// What [`draw_page`] reads.
+struct DrawContext<'a> {
+    net: &'a crate::islands::Net,
+    gluing: &'a crate::gluing::Gluing,
+    placements: &'a [crate::layout::Placement],
+    page: &'a PageSpec,
+    tab_of: &'a HashMap<u32, [DVec2; 4]>,
+    number: &'a HashMap<u32, usize>,
+    island_name: &'a [String],
+    options: &'a PapercraftOptions,
+}
+
+/// What [`draw_page`] gives besides the page's lines and texts.
+struct DrawnPage {
+    pieces: Vec<Piece>,
+    smallest_number: Option<f64>,
+    folds: usize,
+    flat_folds: usize,
+}
+
+/// Draws `islands` (in this order) onto page `out`: cut loops, folds, tabs, edge numbers and
+/// island ids, each label clear of those placed before it on the page.
+fn draw_page(ctx: &DrawContext, islands: &[usize], out: &mut Page) -> DrawnPage {
+    let DrawContext {
+        net,
+        gluing,
+        placements,
+        page,
+        tab_of,
+        number,
+        island_name,
+        options,
+    } = *ctx;
+    let mut pieces = Vec::new();
+    let mut smallest_number: Option<f64> = None;
+    let (mut folds, mut flat_folds) = (0, 0);
+    let fold_role = |deg: f64| {
+        if deg >= 0.0 {
+            Role::Mountain
+        } else {
+            Role::Valley
+        }
+    };
+    let mut requests: Vec<NumberRequest> = Vec::new();
+    let mut space = LabelSpace::default();
+    for &i in islands {
+        let isl = &net.islands[i];
+        let m: Rigid = placements[i].motion;
+        let pg = placements[i].page;
+        let page_out = &mut *out;
+        let tp = |p: DVec2| to_page(m.apply(p), page);
+        // Cut loops.
+        for lp in cut_loops(net, gluing, i, tab_of) {
+            page_out.lines.push(Polyline {
+                role: Role::Cut,
+                points: lp.iter().map(|&p| tp(p)).collect(),
+                closed: true,
+                fold_deg: None,
+            });
+        }
+        // Per face, the band along its sides that its own edge numbers take, mm.
+        let mut number_band = vec![0.0f64; isl.faces.len()];
+        for (k, &f) in isl.faces.iter().enumerate() {
+            let t = isl.corners[k];
+            pieces.push(Piece {
+                page: pg,
+                island: i,
+                kind: PieceKind::Face(f),
+                polygon: t.iter().map(|&p| tp(p)).collect(),
+            });
+            for c in 0..3u32 {
+                let h = 3 * f + c;
+                let p = gluing.partner[h as usize];
+                let (a, b) = (t[c as usize], t[((c + 1) % 3) as usize]);
+                let deg = gluing.fold_angle[h as usize].to_degrees();
+                if net.fold[h as usize] || net.closed[h as usize] {
+                    if h < p {
+                        folds += 1;
+                        if deg.abs() < 0.5 {
+                            flat_folds += 1;
+                        }
+                        page_out.lines.push(Polyline {
+                            role: fold_role(deg),
+                            points: vec![tp(a), tp(b)],
+                            closed: false,
+                            fold_deg: Some(deg),
+                        });
+                    }
+                    continue;
+                }
+                if p == NONE {
+                    continue;
+                }
+                let text = edge_number_text(number[&h.min(p)]);
+                let chars = text.len();
+                let len = (b - a).length();
+                let request = if let Some(tab) = tab_of.get(&h) {
+                    page_out.lines.push(Polyline {
+                        role: Role::Tab,
+                        points: tab.iter().map(|&q| tp(q)).collect(),
+                        closed: true,
+                        fold_deg: None,
+                    });
+                    page_out.lines.push(Polyline {
+                        role: fold_role(deg),
+                        points: vec![tp(a), tp(b)],
+                        closed: false,
+                        fold_deg: Some(deg),
+                    });
+                    pieces.push(Piece {
+                        page: pg,
+                        island: i,
+                        kind: PieceKind::Tab(h),
+                        polygon: tab.iter().map(|&q| tp(q)).collect(),
+                    });
+                    let u = (a - b) / len.max(1e-12);
+                    let tab_max = options.number_mm.min(
+                        0.8 * (tab[3] - tab[0]).dot(u.perp()).abs() / crate::labels::CAP_HEIGHT,
+                    );
+                    NumberRequest {
+                        text: page_out.texts.len(),
+                        face: None,
+                        poly: *tab,
+                        corners: 4,
+                        o: b,
+                        u,
+                        len,
+                        chars,
+                        max: tab_max.max(options.min_number_mm),
+                    }
+                } else {
+                    NumberRequest {
+                        text: page_out.texts.len(),
+                        face: Some(k),
+                        poly: [t[0], t[1], t[2], t[2]],
+                        corners: 3,
+                        o: a,
+                        u: (b - a) / len.max(1e-12),
+                        len,
+                        chars,
+                        max: options.number_mm,
+                    }
+                };
+                requests.push(request);
+                // Placed below, once every number of the island is known.
+                page_out.texts.push(Text {
+                    role: Role::Number,
+                    text,
+                    at: [0.0, 0.0],
+                    angle_deg: 0.0,
+                    size_mm: 0.0,
+                    side: Some(h),
+                });
+            }
+        }
+        // Edge numbers clear of each other: the most cramped first (smallest size that fits its
+        // face or tab alone), each at the best place along its side whose box keeps clear of
+        // the numbers placed before it.
+        let min_mm = options.min_number_mm;
+        let alone: Vec<f64> = requests
+            .iter()
+            .map(|r| along_side(&r.side(min_mm)).size)
+            .collect();
+        let mut order: Vec<usize> = (0..requests.len()).collect();
+        order.sort_by(|&x, &y| alone[x].total_cmp(&alone[y]).then(x.cmp(&y)));
+        // Kept in page coordinates: labels of neighbouring islands must keep clear too.
+        let space = &mut space;
+        let on_page = |q: [DVec2; 4]| {
+            q.map(|p| {
+                let x = tp(p);
+                DVec2::new(x[0], x[1])
+            })
+        };
+        // The band each face's own numbers take along its sides, at the sizes they would
+        // take alone.
+        for (r, &size) in requests.iter().zip(&alone) {
+            if let Some(k) = r.face {
+                number_band[k] = number_band[k].max(crate::labels::band(size) + 0.2 * size);
+            }
+        }
+        // The island id first (the numbers can slide and shrink around it): in the face with
+        // the largest incircle clear of the face's own edge numbers
+        // (the incircle less the band they take along the sides), among the faces where it
+        // also keeps clear of every label on the page, largest first; where no face has room
+        // at the size its incircle allows, the first face with room at the smallest size.
+        let mut spots: Vec<(DVec2, f64)> = isl
+            .corners
+            .iter()
+            .zip(&number_band)
+            .map(|(t, &band)| {
+                let (c, r) = incircle(t);
+                (c, r - band)
+            })
+            .collect();
+        spots.sort_by(|x, y| y.1.total_cmp(&x.1));
+        let name = &island_name[i];
+        let size_at = |r: f64| {
+            size_in_circle(r, name.len())
+                .min(options.island_id_mm)
+                .max(options.min_number_mm)
+        };
+        let free = |c: DVec2, size: f64| {
+            let at = tp(c);
+            space.disc_is_free(DVec2::new(at[0], at[1]), disc_radius(size, name.len()))
+        };
+        let (centre, size) = spots
+            .iter()
+            .map(|&(c, r)| (c, size_at(r)))
+            .find(|&(c, size)| free(c, size))
+            .or_else(|| {
+                // The smallest size, in a face or astride a fold (whose two faces give it room).
+                let (fold, partner) = (&net.fold, &gluing.partner);
+                let folds = isl.faces.iter().enumerate().flat_map(|(k, &f)| {
+                    (0..3u32).filter_map(move |c| {
+                        let h = (3 * f + c) as usize;
+                        (fold[h] && (h as u32) < partner[h]).then(|| {
+                            let t = isl.corners[k];
+                            0.5 * (t[c as usize] + t[((c + 1) % 3) as usize])
+                        })
+                    })
+                });
+                // Then anywhere on the island's faces (a grid of points in each).
+                let grid = isl.corners.iter().flat_map(|t| {
+                    (1..6).flat_map(move |i| {
+                        (1..6 - i).map(move |j| {
+                            let (a, b) = (i as f64 / 6.0, j as f64 / 6.0);
+                            t[0] + a * (t[1] - t[0]) + b * (t[2] - t[0])
+                        })
+                    })
+                });
+                spots
+                    .iter()
+                    .map(|&(c, _)| c)
+                    .chain(folds)
+                    .chain(grid)
+                    .map(|c| (c, options.min_number_mm))
+                    .find(|&(c, size)| free(c, size))
+            })
+            .unwrap_or_else(|| {
+                let (c, r) = spots.first().copied().unwrap_or((DVec2::ZERO, 0.0));
+                (c, size_at(r))
+            });
+        let c = tp(centre);
+        space.add_disc(DVec2::new(c[0], c[1]), disc_radius(size, name.len()));
+        for &q in &order {
+            let r = &requests[q];
+            let placed = place_along_side(
+                &r.side(min_mm),
+                |p| space.box_is_free(&on_page(number_box(p, r.chars))),
+                |p, bound| space.box_crowding(&on_page(number_box(p, r.chars)), bound),
+            );
+            space.add_box(on_page(number_box(&placed, r.chars)));
+            smallest_number =
+                Some(smallest_number.map_or(placed.size, |s: f64| s.min(placed.size)));
+            let text = &mut page_out.texts[r.text];
+            text.at = tp(placed.at);
+            text.angle_deg = page_angle(m.rotate(placed.dir));
+            text.size_mm = placed.size;
+        }
+        requests.clear();
+        page_out.texts.push(Text {
+            role: Role::IslandId,
+            text: name.clone(),
+            at: [c[0], c[1] + 0.5 * crate::labels::CAP_HEIGHT * size],
+            angle_deg: 0.0,
+            size_mm: size,
+            side: None,
+        });
+    }
+    DrawnPage {
+        pieces,
+        smallest_number,
+        folds,
+        flat_folds,
+    }
+}
+
 /// Pairs of pieces on the same page that overlap (the unfolder's own test, over a grid).
 fn count_overlaps(pieces: &[Piece], eps: f64) -> usize {
     let polys: Vec<Vec<DVec2>> = pieces
@@ -1006,26 +1075,36 @@ fn count_overlaps(pieces: &[Piece], eps: f64) -> usize {
     for (i, p) in pieces.iter().enumerate() {
         by_page.entry(p.page).or_default().push(i);
     }
-    let mut count = 0;
-    let mut pages: Vec<_> = by_page.into_iter().collect();
-    pages.sort();
-    for (_, list) in pages {
-        let mut grid = crate::overlap::Grid::with_capacity(5.0, list.len());
-        for (k, &i) in list.iter().enumerate() {
-            let (lo, hi) = crate::overlap::bounds(&polys[i]);
-            grid.insert(lo, hi, k as u32);
-        }
-        for (k, &i) in list.iter().enumerate() {
-            let (lo, hi) = crate::overlap::bounds(&polys[i]);
-            grid.any(lo, hi, |c| {
-                if (c as usize) > k
-                    && crate::overlap::convex_overlap(&polys[i], &polys[list[c as usize]], eps)
-                {
-                    count += 1;
-                }
-                false
-            });
-        }
-    }
-    count
+    let pages: Vec<Vec<usize>> = by_page.into_values().collect();
+    // A count: the same in any order, so pages and pieces are counted in parallel.
+    pages
+        .par_iter()
+        .map(|list| {
+            let mut grid = crate::overlap::Grid::with_capacity(5.0, list.len());
+            for (k, &i) in list.iter().enumerate() {
+                let (lo, hi) = crate::overlap::bounds(&polys[i]);
+                grid.insert(lo, hi, k as u32);
+            }
+            list.par_iter()
+                .enumerate()
+                .map(|(k, &i)| {
+                    let (lo, hi) = crate::overlap::bounds(&polys[i]);
+                    let mut count = 0;
+                    grid.any(lo, hi, |c| {
+                        if (c as usize) > k
+                            && crate::overlap::convex_overlap(
+                                &polys[i],
+                                &polys[list[c as usize]],
+                                eps,
+                            )
+                        {
+                            count += 1;
+                        }
+                        false
+                    });
+                    count
+                })
+                .sum::<usize>()
+        })
+        .sum()
 }
