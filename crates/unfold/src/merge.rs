@@ -1003,16 +1003,29 @@ impl State<'_> {
 
     /// Moves branches of island `i` onto neighbours, then the rest whole; true when it is gone.
     fn dissolve(&mut self, i: usize, stats: &mut MergeStats) -> bool {
-        // Its faces only leave while it dissolves: numbered once, they index what is known
-        // about them (by side moved along, then by face).
-        let start = self.isl[i].as_ref().unwrap().faces.len();
-        for (k, &f) in self.isl[i].as_ref().unwrap().faces.iter().enumerate() {
+        // Its faces only leave while it dissolves: numbered once, in increasing order (so local
+        // sides order as the sides do), they index what is known about them (by side moved
+        // along, then by face) and pack candidates into 64 bits.
+        let mut numbered = self.isl[i].as_ref().unwrap().faces.clone();
+        numbered.sort_unstable();
+        let start = numbered.len();
+        if 3 * start >= LOCAL_NONE as usize {
+            return false;
+        }
+        for (k, &f) in numbered.iter().enumerate() {
             self.local[f as usize] = k as u32;
         }
+        let global = |l: u64| {
+            if l == LOCAL_NONE {
+                NONE
+            } else {
+                3 * numbered[(l / 3) as usize] + (l % 3) as u32
+            }
+        };
         let mut cache: Vec<Option<Blocked>> = Vec::new();
         cache.resize_with(3 * start, || None);
-        // Candidates found blocked: (glued side, cut fold, size) -> (target, its shrink count).
-        let mut dead: FastMap<(u32, u32, u32), (u32, u32)> = Default::default();
+        // Candidates found blocked (packed) -> (target, its shrink count).
+        let mut dead: FastMap<u64, (u32, u32)> = Default::default();
         let limit = self.o.branch_faces;
         // Buffers kept from round to round.
         let (mut faces, mut parent, mut order, mut tin, mut size, mut visited, mut stack) =
@@ -1074,24 +1087,21 @@ impl State<'_> {
             big.extend((1..m).filter(|&k| m - size[k] <= limit));
             self.outer_sides(i, &faces, &mut outer);
             for &e in &outer {
-                cands.push(pack(false, m, e, NONE));
+                let le = self.local_side(e) as u64;
+                cands.push(pack(false, m, le, LOCAL_NONE));
                 let se = self.slot[(e / 3) as usize] as usize;
                 let te = tin[se];
                 // Subtrees holding the side's face: its own and its ancestors', while small.
                 let mut k = se;
                 while parent[k] != NONE && size[k] <= limit {
-                    cands.push(pack(true, size[k], e, parent[k]));
+                    cands.push(pack(true, size[k], le, self.local_side(parent[k]) as u64));
                     k = self.slot[(self.gluing.partner[parent[k] as usize] / 3) as usize] as usize;
                 }
                 // The rest outside a large subtree that does not hold it.
                 for &k in &big {
                     if !(tin[k]..tin[k] + size[k]).contains(&te) {
-                        cands.push(pack(
-                            true,
-                            m - size[k],
-                            e,
-                            self.gluing.partner[parent[k] as usize],
-                        ));
+                        let g = self.gluing.partner[parent[k] as usize];
+                        cands.push(pack(true, m - size[k], le, self.local_side(g) as u64));
                     }
                 }
             }
@@ -1099,7 +1109,9 @@ impl State<'_> {
             // After a move, the other candidates of the same size are still tried (when their
             // branch is unchanged) before the candidates are made again.
             let mut moved: Option<usize> = None;
-            'cands: for (branch, size, e, g) in cands.iter().map(unpack) {
+            'cands: for &c in &cands {
+                let (branch, size, e, g) = unpack(c);
+                let (e, g) = (global(e), global(g));
                 if moved.is_some_and(|k| size > k) {
                     break;
                 }
@@ -1119,7 +1131,7 @@ impl State<'_> {
                 // the same target, unshrunk since, is blocked again; and moves `try_move`
                 // remembers as refused are refused again.
                 let to = self.island_of[(self.gluing.partner[e as usize] / 3) as usize];
-                let memo = (e, g, size as u32);
+                let memo = c;
                 if dead.get(&memo) == Some(&(to, self.shrunk[to as usize])) {
                     continue;
                 }
@@ -1189,19 +1201,24 @@ struct Near {
     back_tabs: Vec<([DVec2; 4], DVec2, DVec2)>,
 }
 
-/// A dissolve candidate (branch or whole, part size, glued side, cut fold side) as one integer
-/// that orders as the tuple does (sizes are face counts, far below 2^31).
-fn pack(branch: bool, size: usize, e: u32, g: u32) -> u128 {
-    debug_assert!(size < 1 << 31);
-    ((branch as u128) << 95) | ((size as u128) << 64) | ((e as u128) << 32) | g as u128
+/// A local side number ([`State::local_side`]) that stands for no side; islands whose sides
+/// reach it are not dissolved (over 699,000 faces).
+const LOCAL_NONE: u64 = (1 << 21) - 1;
+
+/// A dissolve candidate (branch or whole, part size, glued side and cut fold side as local side
+/// numbers, [`LOCAL_NONE`] for none) as one integer that orders as the tuple does (21 bits
+/// each: sizes and local sides stay below [`LOCAL_NONE`]).
+fn pack(branch: bool, size: usize, e: u64, g: u64) -> u64 {
+    debug_assert!((size as u64) < LOCAL_NONE && e < LOCAL_NONE && g <= LOCAL_NONE);
+    ((branch as u64) << 63) | ((size as u64) << 42) | (e << 21) | g
 }
 
-fn unpack(c: &u128) -> (bool, usize, u32, u32) {
+fn unpack(c: u64) -> (bool, usize, u64, u64) {
     (
-        (c >> 95) & 1 == 1,
-        ((c >> 64) & 0x7fff_ffff) as usize,
-        (c >> 32) as u32,
-        *c as u32,
+        c >> 63 == 1,
+        ((c >> 42) & LOCAL_NONE) as usize,
+        (c >> 21) & LOCAL_NONE,
+        c & LOCAL_NONE,
     )
 }
 
