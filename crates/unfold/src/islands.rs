@@ -201,7 +201,7 @@ impl Work {
         match &mut self.grid {
             Some(g) => g.insert(lo, hi, (self.faces.len() - 1) as u32),
             None if self.faces.len() >= GRID_FROM => {
-                let mut g = Grid::with_capacity(cell, 2 * self.boxes.len());
+                let mut g = Grid::with_room(cell, 2 * self.boxes.len(), self.lo, self.hi);
                 for (k, &(lo, hi)) in self.boxes.iter().enumerate() {
                     g.insert(lo, hi, k as u32);
                 }

@@ -332,7 +332,7 @@ impl State<'_> {
     /// gathered once for [`State::clear_near`] (each shape gets the answer a query of its own
     /// would give: what a shape overlaps shares a grid cell with it, so it is in the union's cells).
     fn near(&mut self, m: &Move, loc: Loc, list: &[([DVec2; 4], f64)], skip: &[u32]) -> Near {
-        let mut near = Near::default();
+        let mut near = Near::with_capacity(16);
         let union = |polys: &mut dyn Iterator<Item = [DVec2; 4]>| {
             polys.fold(
                 (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
@@ -351,6 +351,8 @@ impl State<'_> {
         self.gather(sel, lo, hi, skip, &mut near.faces, &mut near.tabs);
         if let Some(b) = back {
             let (blo, bhi) = union(&mut list.iter().map(|x| moved(&m.inv, &x.0)));
+            near.back_faces.reserve(16);
+            near.back_tabs.reserve(16);
             self.gather(b, blo, bhi, skip, &mut near.back_faces, &mut near.back_tabs);
             near.back = true;
         }
@@ -1188,6 +1190,17 @@ impl State<'_> {
     }
 }
 
+impl Near {
+    /// Room for `n` faces and tabs (the moving part's come when needed).
+    fn with_capacity(n: usize) -> Near {
+        Near {
+            faces: Vec::with_capacity(n),
+            tabs: Vec::with_capacity(n),
+            ..Near::default()
+        }
+    }
+}
+
 /// Faces and tabs near a side's tab shapes (see [`State::near`]): those tested against a shape
 /// as it is, and (for the joined island) those of the moving part, tested against the shape
 /// moved back into the part's frame.
@@ -1264,21 +1277,21 @@ pub fn merge_islands(
         .iter()
         .zip(island_tabs)
         .map(|(i, sides)| {
-            let mut face_grid = Grid::with_capacity(cell, i.faces.len());
-            let mut pts: Vec<DVec2> = Vec::with_capacity(3 * i.faces.len());
+            let mut pts: Vec<DVec2> = i.corners.iter().flatten().copied().collect();
+            for &s in &sides {
+                pts.extend_from_slice(&tab[s as usize].unwrap().0);
+            }
+            let (lo, hi) = bounds(&pts);
+            let mut face_grid = Grid::with_room(cell, i.faces.len(), lo, hi);
             for (k, t) in i.corners.iter().enumerate() {
                 let (lo, hi) = bounds(t);
                 face_grid.insert(lo, hi, k as u32);
-                pts.extend_from_slice(t);
             }
-            let mut tab_grid = Grid::with_capacity(cell, sides.len());
+            let mut tab_grid = Grid::with_room(cell, sides.len(), lo, hi);
             for &s in &sides {
-                let poly = tab[s as usize].unwrap().0;
-                let (lo, hi) = bounds(&poly);
+                let (lo, hi) = bounds(&tab[s as usize].unwrap().0);
                 tab_grid.insert(lo, hi, s);
-                pts.extend_from_slice(&poly);
             }
-            let (lo, hi) = bounds(&pts);
             Some(Isl {
                 faces: i.faces.clone(),
                 corners: i.corners.clone(),

@@ -176,10 +176,15 @@ impl Grid {
         }
     }
 
-    /// A grid for about `items` items (each in a cell or two): room made at once.
-    pub fn with_capacity(cell: f64, items: usize) -> Grid {
+    /// A grid for about `items` items (each in a cell or two) within the box `lo..hi` (items
+    /// outside it are welcome too): room made at once.
+    pub fn with_room(cell: f64, items: usize, lo: DVec2, hi: DVec2) -> Grid {
         let mut g = Grid::new(cell);
         g.entries.reserve(2 * items);
+        if lo.x <= hi.x && lo.y <= hi.y {
+            let (x0, x1, y0, y1) = g.range(lo, hi);
+            g.cover(x0, x1, y0, y1);
+        }
         g
     }
 

@@ -1080,7 +1080,14 @@ fn count_overlaps(pieces: &[Piece], eps: f64) -> usize {
     pages
         .par_iter()
         .map(|list| {
-            let mut grid = crate::overlap::Grid::with_capacity(5.0, list.len());
+            let (lo, hi) = list
+                .iter()
+                .map(|&i| crate::overlap::bounds(&polys[i]))
+                .fold(
+                    (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+                    |(l, h), (a, b)| (l.min(a), h.max(b)),
+                );
+            let mut grid = crate::overlap::Grid::with_room(5.0, list.len(), lo, hi);
             for (k, &i) in list.iter().enumerate() {
                 let (lo, hi) = crate::overlap::bounds(&polys[i]);
                 grid.insert(lo, hi, k as u32);

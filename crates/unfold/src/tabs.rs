@@ -462,14 +462,17 @@ pub fn place_tabs(
         .islands
         .iter()
         .map(|isl| {
-            let mut g = Grid::with_capacity(cell, isl.corners.len());
+            let (lo, hi) = bounds(isl.corners.as_flattened());
+            let mut g = Grid::with_room(cell, isl.corners.len(), lo, hi);
             for (k, t) in isl.corners.iter().enumerate() {
                 let (lo, hi) = bounds(t);
                 g.insert(lo, hi, k as u32);
             }
+            // Tabs reach at most a tab height beyond the faces.
+            let reach = DVec2::splat(options.height_mm);
             IslandIndex {
                 faces: g,
-                tabs: Grid::new(cell),
+                tabs: Grid::with_room(cell, isl.corners.len(), lo - reach, hi + reach),
                 tab_list: Vec::new(),
                 dead: Vec::new(),
             }
