@@ -501,9 +501,20 @@ pub fn papercraft(
         }
         let mut oversize = Vec::new();
         for (i, isl) in net.islands.iter().enumerate() {
+            if isl.faces.len() < 2 {
+                continue;
+            }
+            // The unturned bounding box is one of the boxes `fitting_box` tries: when it fits,
+            // the island does (the hull and its other boxes are needed only when it does not).
+            let (lo, hi) = crate::overlap::bounds(isl.corners.as_flattened());
+            let (tlo, thi) = crate::overlap::bounds(&tab_points[i]);
+            let d = hi.max(thi) - lo.min(tlo);
+            if (d.x <= pw && d.y <= ph) || (d.y <= pw && d.x <= ph) {
+                continue;
+            }
             let mut pts: Vec<DVec2> = isl.corners.iter().flatten().copied().collect();
             pts.extend_from_slice(&tab_points[i]);
-            if isl.faces.len() > 1 && crate::geom::fitting_box(&pts, &[], pw, ph).is_none() {
+            if crate::geom::fitting_box(&pts, &[], pw, ph).is_none() {
                 oversize.push(i);
             }
         }
