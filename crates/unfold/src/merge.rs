@@ -1272,9 +1272,10 @@ pub fn merge_islands(
         tab[t.side as usize] = Some((t.polygon, t.height));
         island_tabs[net.face_island[(t.side / 3) as usize] as usize].push(t.side);
     }
-    let isl: Vec<Option<Isl>> = net
-        .islands
-        .iter()
+    let islands = net.islands.len();
+    // The islands move into the state (and back into the net at the end).
+    let isl: Vec<Option<Isl>> = std::mem::take(&mut net.islands)
+        .into_iter()
         .zip(island_tabs)
         .map(|(i, sides)| {
             let mut pts: Vec<DVec2> = i.corners.iter().flatten().copied().collect();
@@ -1293,8 +1294,8 @@ pub fn merge_islands(
                 tab_grid.insert(lo, hi, s);
             }
             Some(Isl {
-                faces: i.faces.clone(),
-                corners: i.corners.clone(),
+                faces: i.faces,
+                corners: i.corners,
                 face_grid,
                 tabs: sides,
                 tab_grid,
@@ -1318,7 +1319,7 @@ pub fn merge_islands(
         seen: vec![0; n],
         local: vec![0; n],
         stamp: 0,
-        shrunk: vec![0; net.islands.len()],
+        shrunk: vec![0; islands],
         face_fail: Default::default(),
         tab_fail: Default::default(),
         cand: Vec::new(),
