@@ -58,12 +58,10 @@ fn main() {
             let net = papercraft(&mesh, None, &stocks, &options, &progress::Silent)
                 .unwrap_or_else(|e| panic!("{path}: {e}"));
             let drawn = t.elapsed().as_secs_f64();
-            let mut written = 0;
-            for page in &net.drawing.pages {
-                let mut out = Vec::new();
-                papersvg::write_page(&mut out, page, &title, &svg).expect("writing to memory");
-                written += out.len();
-            }
+            let written: usize = papersvg::write_pages(&net.drawing.pages, &title, &svg)
+                .iter()
+                .map(|page| page.len())
+                .sum();
             let all = t.elapsed().as_secs_f64();
             if all < best {
                 best = all;

@@ -12,6 +12,7 @@
 //! Lines are grouped by role in `<g>` elements with ids (`tabs`, `folds`, `cuts`, `labels`,
 //! `legend`), so a cutting plotter's software can pick the cut layer alone.
 
+use rayon::prelude::*;
 use std::io::Write;
 use unfold::drawing::{Drawing, Page, Polyline, Role};
 
@@ -320,9 +321,21 @@ pub fn write_page(
     title: &str,
     options: &SvgOptions,
 ) -> std::io::Result<()> {
-    let mut text = page_svg(page, title, options);
-    text.push('\n');
-    w.write_all(text.as_bytes())
+    w.write_all(page_svg(page, title, options).as_bytes())?;
+    w.write_all(b"\n")
+}
+
+/// Every page as SVG bytes (what [`write_page`] writes), in page order; the pages are written in
+/// parallel.
+pub fn write_pages(pages: &[Page], title: &str, options: &SvgOptions) -> Vec<Vec<u8>> {
+    pages
+        .par_iter()
+        .map(|page| {
+            let mut text = page_svg(page, title, options);
+            text.push('\n');
+            text.into_bytes()
+        })
+        .collect()
 }
 
 /// The file name of each page: `NN-<stock>-<k>.svg`, pages numbered in drawing order, the stock
@@ -508,6 +521,25 @@ mod tests {
         assert!(open.is_empty(), "unclosed {open:?}");
         // Two labels and a legend; tab, mountain, valley and cut paths (the flat fold hidden).
         assert_eq!((texts, paths), (3, 4));
+    }
+
+    #[test]
+    fn pages_written_in_parallel_are_the_pages_written_one_by_one() {
+        let pages = vec![
+            page(),
+            Page {
+                number: 2,
+                ..page()
+            },
+            page(),
+        ];
+        let all = write_pages(&pages, "test", &SvgOptions::default());
+        for (p, bytes) in pages.iter().zip(&all) {
+            let mut one = Vec::new();
+            write_page(&mut one, p, "test", &SvgOptions::default()).unwrap();
+            assert_eq!(&one, bytes);
+        }
+        assert_eq!(all.len(), 3);
     }
 
     #[test]

@@ -263,12 +263,7 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
     }
     let names = papersvg::page_file_names(&net.drawing);
     let svg_options = papersvg::SvgOptions::default();
-    let mut svgs = Vec::new();
-    for page in &net.drawing.pages {
-        let mut bytes = Vec::new();
-        papersvg::write_page(&mut bytes, page, &title, &svg_options)?;
-        svgs.push(bytes);
-    }
+    let svgs = papersvg::write_pages(&net.drawing.pages, &title, &svg_options);
     let frame = frame_of(args.up, &input);
     let doc = html_report(
         &args,
