@@ -128,6 +128,8 @@ struct State<'a> {
     shrunk: Vec<u32>,
     /// Visit marks for [`State::branch`].
     seen: Vec<u32>,
+    /// Each face's index in the island being dissolved, as it was when that began.
+    local: Vec<u32>,
     stamp: u32,
     /// Moves refused for overlapping faces: (glued side, cut fold or NONE, part size, target).
     /// The same part moved onto the same island (which only grows) overlaps again.
@@ -213,8 +215,7 @@ impl State<'_> {
         if !boxes_overlap(lo, hi, w.lo, w.hi, eps) {
             return false;
         }
-        w.face_grid.query(lo, hi, &mut self.cand);
-        self.cand.iter().any(|&c| {
+        w.face_grid.any(lo, hi, |c| {
             if !match sel {
                 Sel::All(_) => true,
                 Sel::Part(_, want) => self.in_part[w.faces[c as usize] as usize] == want,
@@ -227,7 +228,24 @@ impl State<'_> {
         })
     }
 
-    /// Selected tabs (sides) that `poly` (in the island's frame) overlaps, skipping `skip`.
+    /// Whether `poly` (in the island's frame) overlaps a selected tab not in `skip`.
+    fn hits_tab(&self, sel: Sel, poly: &[DVec2], skip: &[u32]) -> bool {
+        let eps = self.o.eps_mm;
+        let w = self.isl[sel.island()].as_ref().unwrap();
+        let (lo, hi) = bounds(poly);
+        // Clear of the island's box (which holds every tab), `poly` is apart from every tab.
+        if hi.x < w.lo.x || hi.y < w.lo.y || lo.x > w.hi.x || lo.y > w.hi.y {
+            return false;
+        }
+        w.tab_grid.any(lo, hi, |s| {
+            !skip.contains(&s)
+                && self.takes(sel, s / 3)
+                && self.tab[s as usize].is_some_and(|(t, _)| convex_overlap(poly, &t, eps))
+        })
+    }
+
+    /// Selected tabs (sides) that `poly` (in the island's frame) overlaps, skipping `skip`, in
+    /// the grid's order (the order conflicts are placed again in).
     fn hit_tabs(&mut self, sel: Sel, poly: &[DVec2], skip: &[u32], out: &mut Vec<u32>) {
         let eps = self.o.eps_mm;
         let w = self.isl[sel.island()].as_ref().unwrap();
@@ -255,18 +273,10 @@ impl State<'_> {
     fn free_angle(&mut self, sel: Sel, at: DVec2, from: DVec2, cw: bool) -> f64 {
         let w = self.isl[sel.island()].as_ref().unwrap();
         let in_part = &self.in_part;
-        crate::tabs::free_angle(
-            &w.corners,
-            &w.face_grid,
-            at,
-            from,
-            cw,
-            &mut self.cand,
-            |c| match sel {
-                Sel::All(_) => true,
-                Sel::Part(_, want) => in_part[w.faces[c as usize] as usize] == want,
-            },
-        )
+        crate::tabs::free_angle(&w.corners, &w.face_grid, at, from, cw, |c| match sel {
+            Sel::All(_) => true,
+            Sel::Part(_, want) => in_part[w.faces[c as usize] as usize] == want,
+        })
     }
 
     /// The narrowest free angle (degrees) at one end of a side of length `l` that still takes
@@ -322,7 +332,7 @@ impl State<'_> {
     /// gathered once for [`State::clear_near`] (each shape gets the answer a query of its own
     /// would give: what a shape overlaps shares a grid cell with it, so it is in the union's cells).
     fn near(&mut self, m: &Move, loc: Loc, list: &[([DVec2; 4], f64)], skip: &[u32]) -> Near {
-        let mut near = Near::default();
+        let mut near = Near::with_capacity(16);
         let union = |polys: &mut dyn Iterator<Item = [DVec2; 4]>| {
             polys.fold(
                 (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
@@ -341,6 +351,8 @@ impl State<'_> {
         self.gather(sel, lo, hi, skip, &mut near.faces, &mut near.tabs);
         if let Some(b) = back {
             let (blo, bhi) = union(&mut list.iter().map(|x| moved(&m.inv, &x.0)));
+            near.back_faces.reserve(16);
+            near.back_tabs.reserve(16);
             self.gather(b, blo, bhi, skip, &mut near.back_faces, &mut near.back_tabs);
             near.back = true;
         }
@@ -357,24 +369,24 @@ impl State<'_> {
         tabs: &mut Vec<([DVec2; 4], DVec2, DVec2)>,
     ) {
         let w = self.isl[sel.island()].as_ref().unwrap();
-        w.face_grid.query(lo, hi, &mut self.cand);
-        for &c in &self.cand {
+        w.face_grid.any(lo, hi, |c| {
             if self.takes(sel, w.faces[c as usize]) {
                 let t = w.corners[c as usize];
                 let (tlo, thi) = bounds(&t);
                 faces.push((t, tlo, thi));
             }
-        }
-        w.tab_grid.query(lo, hi, &mut self.cand);
-        for &t in &self.cand {
-            if skip.contains(&t) || !self.takes(sel, t / 3) {
-                continue;
-            }
-            if let Some((poly, _)) = &self.tab[t as usize] {
+            false
+        });
+        w.tab_grid.any(lo, hi, |t| {
+            if !skip.contains(&t)
+                && self.takes(sel, t / 3)
+                && let Some((poly, _)) = &self.tab[t as usize]
+            {
                 let (tlo, thi) = bounds(poly);
                 tabs.push((*poly, tlo, thi));
             }
-        }
+            false
+        });
     }
 
     /// Whether a tab shape of the list `near` was gathered for is clear of faces and of tabs (not
@@ -478,12 +490,14 @@ impl State<'_> {
         ok
     }
 
-    /// The faces beyond fold side `g` (its face's side of the fold), by the island's folds.
-    fn branch(&mut self, g: u32) -> Vec<u32> {
+    /// The faces beyond fold side `g` (its face's side of the fold), by the island's folds, into
+    /// `out`.
+    fn branch(&mut self, g: u32, out: &mut Vec<u32>) {
         self.stamp += 1;
         let stamp = self.stamp;
         let pg = self.gluing.partner[g as usize];
-        let mut out = vec![g / 3];
+        out.clear();
+        out.push(g / 3);
         self.seen[(g / 3) as usize] = stamp;
         self.seen[(pg / 3) as usize] = stamp;
         let mut k = 0;
@@ -502,7 +516,6 @@ impl State<'_> {
                 }
             }
         }
-        out
     }
 
     fn check_and_commit(
@@ -601,9 +614,9 @@ impl State<'_> {
                     continue;
                 }
                 let poly = moved(&r, &self.tab[s as usize].unwrap().0);
-                hits.clear();
-                self.hit_tabs(Sel::All(to), &poly, &removed, &mut hits);
-                if !hits.is_empty() || self.hits_face(Sel::All(to), &poly) {
+                if self.hits_tab(Sel::All(to), &poly, &removed)
+                    || self.hits_face(Sel::All(to), &poly)
+                {
                     conflicts.push(s);
                 }
             }
@@ -625,21 +638,24 @@ impl State<'_> {
             let mut skip = removed.clone();
             skip.extend_from_slice(&conflicts);
             let todo: Vec<u32> = conflicts.iter().chain(&new_cuts).copied().collect();
+            // Each edge's two sides with their shapes, and what each side's shapes could meet
+            // (gathered on first use).
+            type Sides = ([(u32, Loc, crate::tabs::Shapes); 2], [Option<Near>; 2]);
+            let mut edges: Vec<Sides> = Vec::with_capacity(todo.len());
+            // The lowest tabs of every edge first: when none of an edge's has room, no tab has,
+            // and the move is refused before any tab is placed (tabs placed for other edges
+            // play no part in this test, so its answer is the same whenever it is asked).
             for &c in &todo {
                 let pc = self.gluing.partner[c as usize];
-                let mut best: Option<(Loc, u32, [DVec2; 4], f64)> = None;
-                let mut sides: Vec<(u32, Loc, crate::tabs::Shapes)> = Vec::with_capacity(2);
-                for s in [c, pc] {
-                    let loc = self.locate(m, s);
-                    let (a, b) = self.side_at(m, s);
-                    let fa = self.free_at(m, loc, a, b - a, true);
-                    let fb = self.free_at(m, loc, b, a - b, false);
-                    let tabs = self.o.tabs;
-                    sides.push((s, loc, shapes(a, b, &tabs, fa, fb)));
-                }
-                // What each side's shapes could meet, gathered on first use.
+                let side = |st: &mut Self, s: u32| {
+                    let loc = st.locate(m, s);
+                    let (a, b) = st.side_at(m, s);
+                    let fa = st.free_at(m, loc, a, b - a, true);
+                    let fb = st.free_at(m, loc, b, a - b, false);
+                    (s, loc, shapes(a, b, &st.o.tabs, fa, fb))
+                };
+                let sides = [side(self, c), side(self, pc)];
                 let mut nears: [Option<Near>; 2] = [None, None];
-                // The lowest tabs first: when none of them has room, no tab has.
                 let mut any = false;
                 'low: for (k, (_, loc, list)) in sides.iter().enumerate() {
                     let Some(low) = list.last().map(|x| x.1) else {
@@ -662,6 +678,11 @@ impl State<'_> {
                     stats.refused_tabs += 1;
                     return false;
                 }
+                edges.push((sides, nears));
+            }
+            // Then each edge's best tab, clear of those placed before it.
+            for (sides, nears) in &mut edges {
+                let mut best: Option<(Loc, u32, [DVec2; 4], f64)> = None;
                 for (k, (s, loc, list)) in sides.iter().enumerate() {
                     let (s, loc) = (*s, *loc);
                     for &(poly, height) in list.iter() {
@@ -897,9 +918,9 @@ impl State<'_> {
         true
     }
 
-    /// Cut sides of island `i`'s faces whose partner lies in another island.
-    fn outer_sides(&self, i: usize, faces: &[u32]) -> Vec<u32> {
-        let mut out = Vec::new();
+    /// Cut sides of island `i`'s faces whose partner lies in another island, into `out`.
+    fn outer_sides(&self, i: usize, faces: &[u32], out: &mut Vec<u32>) {
+        out.clear();
         for &f in faces {
             for k in 0..3 {
                 let s = 3 * f + k;
@@ -913,34 +934,32 @@ impl State<'_> {
                 }
             }
         }
-        out
     }
 
     /// Whether face `f` (of the island of side `e`) overlaps the island of `e`'s partner when
     /// moved onto it along `e`. Answers are kept in `cache` while that island only grows (a
     /// blocked face stays blocked; a clear one is checked again against the new faces).
-    fn blocked(&mut self, e: u32, f: u32, cache: &mut FastMap<u32, Blocked>) -> bool {
+    fn blocked(&mut self, e: u32, f: u32, cache: &mut [Option<Blocked>]) -> bool {
         let pe = self.gluing.partner[e as usize];
         let from = self.island_of[(e / 3) as usize] as usize;
         let to = self.island_of[(pe / 3) as usize] as usize;
         let to_len = self.len(to);
-        let stale = cache.get(&e).is_none_or(|b| !self.cache_valid(e, b));
+        let ke = self.local_side(e);
+        let stale = cache[ke].as_ref().is_none_or(|b| !self.cache_valid(e, b));
         if stale {
             let (p0, p1) = self.side_of(pe);
             let (q0, q1) = self.side_of(e);
-            cache.insert(
-                e,
-                Blocked {
-                    to,
-                    shrunk: self.shrunk[to],
-                    r: join_motion(p0, p1, q0, q1),
-                    state: Default::default(),
-                    hits: Vec::new(),
-                },
-            );
+            cache[ke] = Some(Blocked {
+                to,
+                shrunk: self.shrunk[to],
+                r: join_motion(p0, p1, q0, q1),
+                state: vec![(false, 0); cache.len() / 3],
+                hits: Vec::new(),
+            });
         }
-        let b = cache.get_mut(&e).unwrap();
-        let (blocked, checked) = b.state.get(&f).copied().unwrap_or((false, 0));
+        let lf = self.local[f as usize] as usize;
+        let b = cache[ke].as_mut().unwrap();
+        let (blocked, checked) = b.state[lf];
         if blocked || checked == to_len {
             return blocked;
         }
@@ -953,8 +972,7 @@ impl State<'_> {
             // Past the target's box (which holds every face box): no face box passes below.
             false
         } else if checked == 0 {
-            wt.face_grid.query(lo, hi, &mut self.cand);
-            self.cand.iter().any(|&c| {
+            wt.face_grid.any(lo, hi, |c| {
                 let u = &wt.corners[c as usize];
                 let (ulo, uhi) = bounds(u);
                 boxes_overlap(lo, hi, ulo, uhi, eps) && convex_overlap(&t, u, eps)
@@ -965,7 +983,7 @@ impl State<'_> {
                 boxes_overlap(lo, hi, ulo, uhi, eps) && convex_overlap(&t, u, eps)
             })
         };
-        b.state.insert(f, (hit, to_len));
+        b.state[lf] = (hit, to_len);
         if hit {
             b.hits.push(f);
         }
@@ -979,26 +997,62 @@ impl State<'_> {
         b.to == to && b.shrunk == self.shrunk[to]
     }
 
+    /// The index of side `s` among the sides of the island being dissolved (see
+    /// [`State::local`]).
+    fn local_side(&self, s: u32) -> usize {
+        3 * self.local[(s / 3) as usize] as usize + (s % 3) as usize
+    }
+
     /// Moves branches of island `i` onto neighbours, then the rest whole; true when it is gone.
     fn dissolve(&mut self, i: usize, stats: &mut MergeStats) -> bool {
-        let mut cache: FastMap<u32, Blocked> = Default::default();
-        // Candidates found blocked: (glued side, cut fold, size) -> (target, its shrink count).
-        let mut dead: FastMap<(u32, u32, u32), (u32, u32)> = Default::default();
+        // Its faces only leave while it dissolves: numbered once, in increasing order (so local
+        // sides order as the sides do), they index what is known about them (by side moved
+        // along, then by face) and pack candidates into 64 bits.
+        let mut numbered = self.isl[i].as_ref().unwrap().faces.clone();
+        numbered.sort_unstable();
+        let start = numbered.len();
+        if 3 * start >= LOCAL_NONE as usize {
+            return false;
+        }
+        for (k, &f) in numbered.iter().enumerate() {
+            self.local[f as usize] = k as u32;
+        }
+        let global = |l: u64| {
+            if l == LOCAL_NONE {
+                NONE
+            } else {
+                3 * numbered[(l / 3) as usize] + (l % 3) as u32
+            }
+        };
+        let mut cache: Vec<Option<Blocked>> = Vec::new();
+        cache.resize_with(3 * start, || None);
+        // Candidates found blocked (packed) -> (target, its shrink count).
+        let mut dead: FastMap<u64, (u32, u32)> = Default::default();
         let limit = self.o.branch_faces;
+        // Buffers kept from round to round.
+        let (mut faces, mut parent, mut order, mut tin, mut size, mut visited, mut stack) =
+            (vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
+        let (mut cands, mut big, mut outer, mut part) = (vec![], vec![], vec![], vec![]);
         loop {
             let Some(w) = self.isl[i].as_ref() else {
                 return true;
             };
-            let faces = w.faces.clone();
+            faces.clear();
+            faces.extend_from_slice(&w.faces);
             let m = faces.len();
             // The fold tree from slot 0: parent fold side (in the child), preorder, subtree sizes.
-            let mut parent: Vec<u32> = vec![NONE; m];
-            let mut order: Vec<u32> = Vec::with_capacity(m);
-            let mut tin = vec![0usize; m];
-            let mut size = vec![1usize; m];
+            parent.clear();
+            parent.resize(m, NONE);
+            order.clear();
+            tin.clear();
+            tin.resize(m, 0usize);
+            size.clear();
+            size.resize(m, 1usize);
             {
-                let mut visited = vec![false; m];
-                let mut stack = vec![0u32];
+                visited.clear();
+                visited.resize(m, false);
+                stack.clear();
+                stack.push(0u32);
                 visited[0] = true;
                 while let Some(k) = stack.pop() {
                     tin[k as usize] = order.len();
@@ -1029,28 +1083,27 @@ impl State<'_> {
             // Candidate moves, whole island first, then the smallest branches (up to `limit`
             // faces) containing the face of the glued side: (branch, size, e, fold side).
             // Packed into one integer each (`pack`), which sorts as the tuple does, faster.
-            let mut cands: Vec<u128> = Vec::new();
+            cands.clear();
             // Slots whose subtree leaves at most `limit` faces outside it.
-            let big: Vec<usize> = (1..m).filter(|&k| m - size[k] <= limit).collect();
-            for e in self.outer_sides(i, &faces) {
-                cands.push(pack(false, m, e, NONE));
+            big.clear();
+            big.extend((1..m).filter(|&k| m - size[k] <= limit));
+            self.outer_sides(i, &faces, &mut outer);
+            for &e in &outer {
+                let le = self.local_side(e) as u64;
+                cands.push(pack(false, m, le, LOCAL_NONE));
                 let se = self.slot[(e / 3) as usize] as usize;
                 let te = tin[se];
                 // Subtrees holding the side's face: its own and its ancestors', while small.
                 let mut k = se;
                 while parent[k] != NONE && size[k] <= limit {
-                    cands.push(pack(true, size[k], e, parent[k]));
+                    cands.push(pack(true, size[k], le, self.local_side(parent[k]) as u64));
                     k = self.slot[(self.gluing.partner[parent[k] as usize] / 3) as usize] as usize;
                 }
                 // The rest outside a large subtree that does not hold it.
                 for &k in &big {
                     if !(tin[k]..tin[k] + size[k]).contains(&te) {
-                        cands.push(pack(
-                            true,
-                            m - size[k],
-                            e,
-                            self.gluing.partner[parent[k] as usize],
-                        ));
+                        let g = self.gluing.partner[parent[k] as usize];
+                        cands.push(pack(true, m - size[k], le, self.local_side(g) as u64));
                     }
                 }
             }
@@ -1058,7 +1111,9 @@ impl State<'_> {
             // After a move, the other candidates of the same size are still tried (when their
             // branch is unchanged) before the candidates are made again.
             let mut moved: Option<usize> = None;
-            'cands: for (branch, size, e, g) in cands.iter().map(unpack) {
+            'cands: for &c in &cands {
+                let (branch, size, e, g) = unpack(c);
+                let (e, g) = (global(e), global(g));
                 if moved.is_some_and(|k| size > k) {
                     break;
                 }
@@ -1078,7 +1133,7 @@ impl State<'_> {
                 // the same target, unshrunk since, is blocked again; and moves `try_move`
                 // remembers as refused are refused again.
                 let to = self.island_of[(self.gluing.partner[e as usize] / 3) as usize];
-                let memo = (e, g, size as u32);
+                let memo = c;
                 if dead.get(&memo) == Some(&(to, self.shrunk[to as usize])) {
                     continue;
                 }
@@ -1088,19 +1143,18 @@ impl State<'_> {
                 {
                     continue;
                 }
-                let bfs;
-                let part: &[u32] = if branch {
-                    bfs = self.branch(g);
-                    &bfs
+                if branch {
+                    self.branch(g, &mut part);
                 } else {
-                    &faces
-                };
+                    part.clear();
+                    part.extend_from_slice(&faces);
+                }
                 if moved.is_some() && (part.len() != size || !part.contains(&(e / 3))) {
                     continue;
                 }
                 // A face already known to overlap the target along `e` blocks every part
                 // holding it.
-                if let Some(b) = cache.get(&e)
+                if let Some(b) = &cache[self.local_side(e)]
                     && self.cache_valid(e, b)
                     && b.hits.iter().any(|&h| {
                         if branch {
@@ -1113,7 +1167,7 @@ impl State<'_> {
                     dead.insert(memo, (to, self.shrunk[to as usize]));
                     continue;
                 }
-                for &f in part {
+                for &f in &part {
                     if self.blocked(e, f, &mut cache) {
                         dead.insert(memo, (to, self.shrunk[to as usize]));
                         continue 'cands;
@@ -1125,13 +1179,24 @@ impl State<'_> {
                     }
                     continue;
                 }
-                if self.try_move(e, Some((g, part)), true, stats) {
+                if self.try_move(e, Some((g, &part)), true, stats) {
                     moved = Some(size);
                 }
             }
             if moved.is_none() {
                 return false;
             }
+        }
+    }
+}
+
+impl Near {
+    /// Room for `n` faces and tabs (the moving part's come when needed).
+    fn with_capacity(n: usize) -> Near {
+        Near {
+            faces: Vec::with_capacity(n),
+            tabs: Vec::with_capacity(n),
+            ..Near::default()
         }
     }
 }
@@ -1149,19 +1214,24 @@ struct Near {
     back_tabs: Vec<([DVec2; 4], DVec2, DVec2)>,
 }
 
-/// A dissolve candidate (branch or whole, part size, glued side, cut fold side) as one integer
-/// that orders as the tuple does (sizes are face counts, far below 2^31).
-fn pack(branch: bool, size: usize, e: u32, g: u32) -> u128 {
-    debug_assert!(size < 1 << 31);
-    ((branch as u128) << 95) | ((size as u128) << 64) | ((e as u128) << 32) | g as u128
+/// A local side number ([`State::local_side`]) that stands for no side; islands whose sides
+/// reach it are not dissolved (over 699,000 faces).
+const LOCAL_NONE: u64 = (1 << 21) - 1;
+
+/// A dissolve candidate (branch or whole, part size, glued side and cut fold side as local side
+/// numbers, [`LOCAL_NONE`] for none) as one integer that orders as the tuple does (21 bits
+/// each: sizes and local sides stay below [`LOCAL_NONE`]).
+fn pack(branch: bool, size: usize, e: u64, g: u64) -> u64 {
+    debug_assert!((size as u64) < LOCAL_NONE && e < LOCAL_NONE && g <= LOCAL_NONE);
+    ((branch as u64) << 63) | ((size as u64) << 42) | (e << 21) | g
 }
 
-fn unpack(c: &u128) -> (bool, usize, u32, u32) {
+fn unpack(c: u64) -> (bool, usize, u64, u64) {
     (
-        (c >> 95) & 1 == 1,
-        ((c >> 64) & 0x7fff_ffff) as usize,
-        (c >> 32) as u32,
-        *c as u32,
+        c >> 63 == 1,
+        ((c >> 42) & LOCAL_NONE) as usize,
+        (c >> 21) & LOCAL_NONE,
+        c & LOCAL_NONE,
     )
 }
 
@@ -1170,8 +1240,9 @@ struct Blocked {
     to: usize,
     shrunk: u32,
     r: Rigid,
-    /// By face: whether it overlaps, and how many faces of `to` it was checked against.
-    state: FastMap<u32, (bool, usize)>,
+    /// By face (its index in the dissolving island, [`State::local`]): whether it overlaps,
+    /// and how many faces of `to` it was checked against.
+    state: Vec<(bool, usize)>,
     /// The faces found to overlap, in the order found.
     hits: Vec<u32>,
 }
@@ -1201,29 +1272,30 @@ pub fn merge_islands(
         tab[t.side as usize] = Some((t.polygon, t.height));
         island_tabs[net.face_island[(t.side / 3) as usize] as usize].push(t.side);
     }
-    let isl: Vec<Option<Isl>> = net
-        .islands
-        .iter()
+    let islands = net.islands.len();
+    // The islands move into the state (and back into the net at the end).
+    let isl: Vec<Option<Isl>> = std::mem::take(&mut net.islands)
+        .into_iter()
         .zip(island_tabs)
         .map(|(i, sides)| {
-            let mut face_grid = Grid::new(cell);
-            let mut pts: Vec<DVec2> = Vec::with_capacity(3 * i.faces.len());
+            let mut pts: Vec<DVec2> = i.corners.iter().flatten().copied().collect();
+            for &s in &sides {
+                pts.extend_from_slice(&tab[s as usize].unwrap().0);
+            }
+            let (lo, hi) = bounds(&pts);
+            let mut face_grid = Grid::with_room(cell, i.faces.len(), lo, hi);
             for (k, t) in i.corners.iter().enumerate() {
                 let (lo, hi) = bounds(t);
                 face_grid.insert(lo, hi, k as u32);
-                pts.extend_from_slice(t);
             }
-            let mut tab_grid = Grid::new(cell);
+            let mut tab_grid = Grid::with_room(cell, sides.len(), lo, hi);
             for &s in &sides {
-                let poly = tab[s as usize].unwrap().0;
-                let (lo, hi) = bounds(&poly);
+                let (lo, hi) = bounds(&tab[s as usize].unwrap().0);
                 tab_grid.insert(lo, hi, s);
-                pts.extend_from_slice(&poly);
             }
-            let (lo, hi) = bounds(&pts);
             Some(Isl {
-                faces: i.faces.clone(),
-                corners: i.corners.clone(),
+                faces: i.faces,
+                corners: i.corners,
                 face_grid,
                 tabs: sides,
                 tab_grid,
@@ -1245,8 +1317,9 @@ pub fn merge_islands(
         closed: std::mem::take(&mut net.closed),
         in_part: vec![false; n],
         seen: vec![0; n],
+        local: vec![0; n],
         stamp: 0,
-        shrunk: vec![0; net.islands.len()],
+        shrunk: vec![0; islands],
         face_fail: Default::default(),
         tab_fail: Default::default(),
         cand: Vec::new(),

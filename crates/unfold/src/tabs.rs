@@ -132,54 +132,95 @@ pub fn heights(l: f64, options: &TabOptions) -> (f64, f64) {
 /// at a height none of those reach (a short side) ends of 75 and 90 degrees where the free
 /// angle allows. Each comes with its height.
 pub fn shapes(a: DVec2, b: DVec2, options: &TabOptions, free_a: f64, free_b: f64) -> Shapes {
+    let mut out = Shapes { list: Vec::new() };
+    each_shape(a, b, options, free_a, free_b, |poly, h| {
+        if out.list.is_empty() {
+            out.list.reserve(HEIGHTS.len() * 8);
+        }
+        out.list.push((poly, h));
+        false
+    });
+    out
+}
+
+/// The first of the [`shapes`] (without making the others), if any.
+pub fn first_shape(
+    a: DVec2,
+    b: DVec2,
+    options: &TabOptions,
+    free_a: f64,
+    free_b: f64,
+) -> Option<([DVec2; 4], f64)> {
+    let mut first = None;
+    each_shape(a, b, options, free_a, free_b, |poly, h| {
+        first = Some((poly, h));
+        true
+    });
+    first
+}
+
+/// Calls `f` with each of the [`shapes`] in their order until it returns true.
+fn each_shape(
+    a: DVec2,
+    b: DVec2,
+    options: &TabOptions,
+    free_a: f64,
+    free_b: f64,
+    mut f: impl FnMut([DVec2; 4], f64) -> bool,
+) {
     let l = (b - a).length();
     if l <= 0.0 {
-        return Shapes { list: Vec::new() };
+        return;
     }
     let (full, lowest) = heights(l, options);
     let (aa, na) = end_angles(free_a);
     let (ab, nb) = end_angles(free_b);
-    let mut out = Shapes {
-        list: Vec::with_capacity(HEIGHTS.len() * na * nb),
-    };
     let cot = |d: f64| 1.0 / d.to_radians().tan();
     let (ca, cb) = (aa.map(cot), ab.map(cot));
     let steep = |free: f64| STEEP.map(|d| if d < free - 0.5 { cot(d) } else { f64::NAN });
     let (sa, sb) = (steep(free_a), steep(free_b));
     let u = (b - a) / l;
     let n = DVec2::new(u.y, -u.x);
-    let mut hs: Vec<f64> = HEIGHTS
-        .iter()
-        .map(|&f| f * full)
-        .filter(|&h| h >= lowest - 1e-9)
-        .collect();
-    if hs.last().is_some_and(|&h| h > lowest + 1e-9) {
-        hs.push(lowest);
+    // The heights, tallest first, ending at the lowest.
+    let mut hs = [0.0f64; HEIGHTS.len() + 1];
+    let mut nh = 0;
+    for h in HEIGHTS.iter().map(|&f| f * full) {
+        if h >= lowest - 1e-9 {
+            hs[nh] = h;
+            nh += 1;
+        }
     }
-    for h in hs {
-        let before = out.list.len();
+    if nh > 0 && hs[nh - 1] > lowest + 1e-9 {
+        hs[nh] = lowest;
+        nh += 1;
+    }
+    let shape = |h: f64, x: f64, y: f64| [a, b, b + h * n - h * y * u, a + h * n + h * x * u];
+    for &h in &hs[..nh] {
+        let mut any = false;
         for &x in &ca[..na] {
             for &y in &cb[..nb] {
                 if l - h * (x + y) < 0.1 * l {
                     continue;
                 }
-                out.list
-                    .push(([a, b, b + h * n - h * y * u, a + h * n + h * x * u], h));
+                any = true;
+                if f(shape(h, x, y), h) {
+                    return;
+                }
             }
         }
-        if out.list.len() == before {
+        if !any {
             for &x in sa.iter().filter(|x| !x.is_nan()) {
                 for &y in sb.iter().filter(|y| !y.is_nan()) {
                     if l - h * (x + y) < 0.1 * l {
                         continue;
                     }
-                    out.list
-                        .push(([a, b, b + h * n - h * y * u, a + h * n + h * x * u], h));
+                    if f(shape(h, x, y), h) {
+                        return;
+                    }
                 }
             }
         }
     }
-    out
 }
 
 /// The tab shapes of [`shapes`], best first (a short list on the heap: a fixed array of every
@@ -246,9 +287,8 @@ fn best_tab(
 ) -> Result<Tab, u32> {
     let isl = &net.islands[net.face_island[(s / 3) as usize] as usize];
     let (a, b) = net.side(s);
-    let fa = free_angle(&isl.corners, &ix.faces, a, b - a, true, cand, |_| true);
-    let fb = free_angle(&isl.corners, &ix.faces, b, a - b, false, cand, |_| true);
-    let list = shapes(a, b, options, fa, fb);
+    let fa = free_angle(&isl.corners, &ix.faces, a, b - a, true, |_| true);
+    let fb = free_angle(&isl.corners, &ix.faces, b, a - b, false, |_| true);
     let mut test = |poly: &[DVec2; 4]| {
         face_hit(poly, isl, ix, eps, cand).or_else(|| {
             if with_tabs {
@@ -258,17 +298,25 @@ fn best_tab(
             }
         })
     };
+    // The first shape alone (it usually fits), then the whole list.
+    let Some((first, height)) = first_shape(a, b, options, fa, fb) else {
+        return Err(s / 3);
+    };
+    let blocker = match test(&first) {
+        None => {
+            return Ok(Tab {
+                side: s,
+                polygon: first,
+                height,
+            });
+        }
+        Some(f) => f,
+    };
+    let list = shapes(a, b, options, fa, fb);
     let tab = |k: usize| Tab {
         side: s,
         polygon: list[k].0,
         height: list[k].1,
-    };
-    let Some(first) = list.first() else {
-        return Err(s / 3);
-    };
-    let blocker = match test(&first.0) {
-        None => return Ok(tab(0)),
-        Some(f) => f,
     };
     // The lowest tabs next: when none of them fits, none does.
     let low = list[list.len() - 1].1;
@@ -304,23 +352,33 @@ struct IslandIndex {
 /// The free angle outside the faces `corners` (found through `grid`; `take` says which count)
 /// at point `at`, turning from direction `from` clockwise (`cw`) or counter-clockwise to the
 /// nearest face side there, degrees, at most 180.
+///
+/// Each face side leaving `at` is an angle `atan2` away from `from`; the smallest (above
+/// 1e-12 radians) wins. Sides clearly more than half a turn away, or clearly further than the
+/// nearest found so far (by the sign of a cross product, with a margin of 1e-9 radians, far
+/// above the rounding of the angles), cannot win and skip the `atan2`: the answer is the same
+/// to the bit.
 pub fn free_angle(
     corners: &[[DVec2; 3]],
     grid: &Grid,
     at: DVec2,
     from: DVec2,
     cw: bool,
-    cand: &mut Vec<u32>,
     take: impl Fn(u32) -> bool,
 ) -> f64 {
     let tol = 1e-6;
-    grid.query(at - DVec2::splat(tol), at + DVec2::splat(tol), cand);
     let tau = std::f64::consts::TAU;
-    let base = from.to_angle();
+    // The direction of `from`, once a side needs it.
+    let mut base: Option<f64> = None;
+    // Positive for directions less than half a turn from `from` the way it turns.
+    let turn = if cw { -1.0 } else { 1.0 };
+    let margin = 1e-9;
+    let from_len = from.length();
     let mut best = std::f64::consts::PI;
-    for &c in cand.iter() {
+    let mut best_dir: Option<DVec2> = None;
+    grid.any(at - DVec2::splat(tol), at + DVec2::splat(tol), |c| {
         if !take(c) {
-            continue;
+            return false;
         }
         let t = &corners[c as usize];
         for k in 0..3 {
@@ -328,6 +386,16 @@ pub fn free_angle(
                 continue;
             }
             for d in [t[(k + 1) % 3] - t[k], t[(k + 2) % 3] - t[k]] {
+                let d_len = d.length();
+                if turn * from.perp_dot(d) < -margin * from_len * d_len {
+                    continue;
+                }
+                if let Some(b) = best_dir
+                    && turn * b.perp_dot(d) > margin * b.length() * d_len
+                {
+                    continue;
+                }
+                let base = *base.get_or_insert_with(|| from.to_angle());
                 let mut a = if cw {
                     base - d.to_angle()
                 } else {
@@ -339,10 +407,14 @@ pub fn free_angle(
                 while a > tau {
                     a -= tau;
                 }
-                best = best.min(a);
+                if a < best {
+                    best = a;
+                    best_dir = Some(d);
+                }
             }
         }
-    }
+        false
+    });
     best.to_degrees()
 }
 
@@ -390,14 +462,17 @@ pub fn place_tabs(
         .islands
         .iter()
         .map(|isl| {
-            let mut g = Grid::new(cell);
+            let (lo, hi) = bounds(isl.corners.as_flattened());
+            let mut g = Grid::with_room(cell, isl.corners.len(), lo, hi);
             for (k, t) in isl.corners.iter().enumerate() {
                 let (lo, hi) = bounds(t);
                 g.insert(lo, hi, k as u32);
             }
+            // Tabs reach at most a tab height beyond the faces.
+            let reach = DVec2::splat(options.height_mm);
             IslandIndex {
                 faces: g,
-                tabs: Grid::new(cell),
+                tabs: Grid::with_room(cell, isl.corners.len(), lo - reach, hi + reach),
                 tab_list: Vec::new(),
                 dead: Vec::new(),
             }
