@@ -24,6 +24,24 @@ fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
+/// One limit of a box: the position along `along`, as a fraction of the mesh's extent `lo..hi`
+/// along it, within `min..=max`.
+struct Limit {
+    along: [f64; 3],
+    min: f64,
+    max: f64,
+    lo: f64,
+    hi: f64,
+}
+
+impl Limit {
+    fn holds(&self, p: [f64; 3]) -> bool {
+        let d = self.along;
+        let t = (p[0] * d[0] + p[1] * d[1] + p[2] * d[2] - self.lo) / (self.hi - self.lo);
+        (self.min..=self.max).contains(&t)
+    }
+}
+
 /// Vertices inside a union of boxes; a box limits the position along directions, as fractions
 /// of the mesh's extent along each (see `bench/real_regions.json`).
 fn region(points: &[[f64; 3]], boxes: &Value) -> Vec<usize> {
@@ -35,7 +53,7 @@ fn region(points: &[[f64; 3]], boxes: &Value) -> Vec<usize> {
             (lo.min(x), hi.max(x))
         })
     };
-    let boxes: Vec<Vec<([f64; 3], f64, f64, (f64, f64))>> = boxes
+    let boxes: Vec<Vec<Limit>> = boxes
         .as_array()
         .unwrap()
         .iter()
@@ -45,24 +63,21 @@ fn region(points: &[[f64; 3]], boxes: &Value) -> Vec<usize> {
                 .iter()
                 .map(|lim| {
                     let a = lim["along"].as_array().unwrap();
-                    let d = [0, 1, 2].map(|k| a[k].as_f64().unwrap());
-                    let min = lim.get("min").and_then(Value::as_f64).unwrap_or(0.0);
-                    let max = lim.get("max").and_then(Value::as_f64).unwrap_or(1.0);
-                    (d, min, max, extent(d))
+                    let along = [0, 1, 2].map(|k| a[k].as_f64().unwrap());
+                    let (lo, hi) = extent(along);
+                    Limit {
+                        along,
+                        min: lim.get("min").and_then(Value::as_f64).unwrap_or(0.0),
+                        max: lim.get("max").and_then(Value::as_f64).unwrap_or(1.0),
+                        lo,
+                        hi,
+                    }
                 })
                 .collect()
         })
         .collect();
     (0..points.len())
-        .filter(|&i| {
-            let p = points[i];
-            boxes.iter().any(|b| {
-                b.iter().all(|&(d, min, max, (lo, hi))| {
-                    let t = (p[0] * d[0] + p[1] * d[1] + p[2] * d[2] - lo) / (hi - lo);
-                    (min..=max).contains(&t)
-                })
-            })
-        })
+        .filter(|&i| boxes.iter().any(|b| b.iter().all(|l| l.holds(points[i]))))
         .collect()
 }
 
