@@ -107,10 +107,13 @@ profiles: build
 
 # How the default profiles do on the shared real meshes, as a person judges them: per mesh the
 # AUC between a region people handle (a handle, a button, the top of a head) and one they do not
-# (bench/real_regions.json); the test tier asserts it too (crates/cli/tests/real_regions.rs).
-real-check: build
+# (bench/real_regions.json), as the test tier asserts it (crates/cli/tests/real_regions.rs, run
+# alone here with its table printed). REAL_CHECK_PROFILES=DIR measures the models in DIR.
+REAL_CHECK_PROFILES ?= $(abspath profiles)
+real-check:
 	@test -d $(SHARED_MESHES) || { echo "$(SHARED_MESHES) not found: the check needs the shared meshes"; exit 2; }
-	python3 bench/real_regions.py --tactile $(TACTILE) --meshes $(SHARED_MESHES)
+	TACTILE_SHARED_MESHES=$(SHARED_MESHES) TACTILE_REAL_CHECK_PROFILES=$(abspath $(REAL_CHECK_PROFILES)) \
+		$(CARGO) test --release --locked -q -p tactile --test real_regions -- --nocapture default_profiles
 
 # The README's saliency maps of real meshes (paper figure 1 style: jet colours, two views), from
 # the shared research meshes when present; the meshes themselves are never copied.

@@ -7,9 +7,13 @@
 //! feet). Here each default profile's saliency (`tactile saliency`, as users run it) must rank
 //! the first above the second: the AUC (the chance a random vertex of the high region scores
 //! above a random vertex of the low one) at least [`MIN_AUC`] on every mesh and at least
-//! [`MIN_MEAN_AUC`] on average per modality. `bench/real_regions.py` prints the same table.
-//! The generated training data cannot show these failures (cross-validation on it is blind to
-//! how real scans are posed and shaped); this is the check that can.
+//! [`MIN_MEAN_AUC`] on average per modality. The generated training data cannot show these
+//! failures (cross-validation on it is blind to how real scans are posed and shaped); this is
+//! the check that can.
+//!
+//! `make real-check` runs this test alone and prints its table; with
+//! `TACTILE_REAL_CHECK_PROFILES=DIR` it measures the models in DIR (`grasp.model.json`,
+//! `press.model.json`, `touch.model.json`) instead of the committed profiles.
 
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -123,7 +127,12 @@ fn default_profiles_rank_what_people_handle_above_what_they_do_not_on_real_meshe
         &std::fs::read(repo().join("bench/real_regions.json")).expect("bench/real_regions.json"),
     )
     .expect("bench/real_regions.json is JSON");
+    let profiles = std::env::var_os("TACTILE_REAL_CHECK_PROFILES")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| repo().join("profiles"));
     let tmp = tempfile::tempdir().unwrap();
+    eprintln!("profiles: {}", profiles.display());
+    eprintln!("| mesh | model | high | low | AUC |\n|---|---|---|---|---:|");
     let mut by_model: std::collections::BTreeMap<String, Vec<f64>> = Default::default();
     let mut failures = Vec::new();
     for m in spec["meshes"].as_array().unwrap() {
@@ -140,7 +149,7 @@ fn default_profiles_rank_what_people_handle_above_what_they_do_not_on_real_meshe
             .arg(&path)
             .args(["--model", model, "-o"])
             .arg(&csv)
-            .env("TACTILE_PROFILES", repo().join("profiles"))
+            .env("TACTILE_PROFILES", &profiles)
             .output()
             .unwrap();
         assert!(
@@ -166,7 +175,7 @@ fn default_profiles_rank_what_people_handle_above_what_they_do_not_on_real_meshe
             &less.iter().map(|&i| values[i]).collect::<Vec<_>>(),
         );
         eprintln!(
-            "{name} ({model}): {} ({}) above {} ({}): AUC {a:.3}",
+            "| {name} | {model} | {} ({}) | {} ({}) | {a:.3} |",
             m["more"].as_str().unwrap(),
             more.len(),
             m["less"].as_str().unwrap(),

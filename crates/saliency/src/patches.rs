@@ -84,11 +84,7 @@ impl PatchOptions {
     pub fn inputs(&self) -> usize {
         self.side() * self.side()
             + self.context().map_or(0, |c| c.side() * c.side())
-            + if self.position_inputs {
-                POSITION_INPUTS
-            } else {
-                0
-            }
+            + POSITION_INPUTS * usize::from(self.position_inputs)
     }
 
     /// The context level as plain patch options, if there is one.
@@ -315,11 +311,7 @@ impl Sampler {
     pub fn inputs(&self) -> usize {
         self.main.inputs()
             + self.context.as_ref().map_or(0, Level::inputs)
-            + if self.position.is_some() {
-                POSITION_INPUTS
-            } else {
-                0
-            }
+            + POSITION_INPUTS * usize::from(self.position.is_some())
     }
 
     /// The reference depth of a patch centred at pixel (x, y): the depth shown there, or
@@ -333,9 +325,8 @@ impl Sampler {
 
     /// Rearranges a view's depth image for [`Sampler::extract`].
     pub fn grid(&self, view: &DepthView) -> Grid {
-        let z = &view.zbuffer;
         Grid {
-            half: (z.width as f32 * 0.5, z.height as f32 * 0.5),
+            half: half_size(view),
             main: self.main.grid(view),
             context: self.context.as_ref().map(|c| c.grid(view)),
         }
@@ -344,9 +335,8 @@ impl Sampler {
     /// Writes the patch centred at pixel (x, y) with reference depth `z_ref` (mm) into `out`.
     #[inline]
     pub fn extract(&self, grid: &Grid, x: u32, y: u32, z_ref: f32, out: &mut [f32]) {
-        let n = self.main.inputs();
+        let mut n = self.main.inputs();
         self.main.extract(&grid.main, x, y, z_ref, &mut out[..n]);
-        let mut n = n;
         if let (Some(c), Some(g)) = (&self.context, &grid.context) {
             c.extract(g, x, y, z_ref, &mut out[n..n + c.inputs()]);
             n += c.inputs();
@@ -366,19 +356,23 @@ impl Sampler {
     /// The same patch sampled straight from the depth image (the reference for
     /// [`Sampler::extract`]).
     pub fn extract_direct(&self, view: &DepthView, x: u32, y: u32, z_ref: f32, out: &mut [f32]) {
-        let n = self.main.inputs();
+        let mut n = self.main.inputs();
         self.main.extract_direct(view, x, y, z_ref, &mut out[..n]);
-        let mut n = n;
         if let Some(c) = &self.context {
             c.extract_direct(view, x, y, z_ref, &mut out[n..n + c.inputs()]);
             n += c.inputs();
         }
         if let Some(inv) = self.position {
-            let z = &view.zbuffer;
-            let half = (z.width as f32 * 0.5, z.height as f32 * 0.5);
+            let half = half_size(view);
             position(half, x, y, z_ref, inv, &mut out[n..n + POSITION_INPUTS]);
         }
     }
+}
+
+/// Half a view's image width and height, pixels.
+fn half_size(view: &DepthView) -> (f32, f32) {
+    let z = &view.zbuffer;
+    (z.width as f32 * 0.5, z.height as f32 * 0.5)
 }
 
 /// The position inputs of a patch centred at pixel (x, y) at depth `z_ref` (mm from the

@@ -351,10 +351,10 @@ impl Grid {
             out.push(id);
             false
         });
+        // `any` reports each id once; a box over several cells wants them in order.
         let (x0, x1, y0, y1) = self.range(lo, hi);
         if x0 != x1 || y0 != y1 {
             out.sort_unstable();
-            out.dedup();
         }
     }
 }
