@@ -29,7 +29,7 @@ use crate::flatten::join_motion;
 use crate::geom::{Rigid, convex_hull, fitting_box};
 use crate::gluing::{Gluing, NONE};
 use crate::islands::{Island, Net};
-use crate::overlap::{FastMap, FastSet, Grid, bounds, boxes_overlap, convex_overlap};
+use crate::overlap::{FastSet, Grid, bounds, boxes_overlap, convex_overlap};
 use crate::tabs::{Tab, TabMode, TabOptions, shapes};
 use glam::DVec2;
 
@@ -1026,11 +1026,15 @@ impl State<'_> {
         };
         let mut cache: Vec<Option<Blocked>> = Vec::new();
         cache.resize_with(3 * start, || None);
-        // Candidates found blocked (packed) -> (target, its shrink count).
-        let mut dead: FastMap<u64, (u32, u32)> = Default::default();
+        // What each candidate of the last round was found to be (`Known`), by candidate,
+        // sorted as the candidates are: carried over to the same candidate of the next round.
+        // A candidate that is not made again in a round is never made again (its branch only
+        // loses faces, so a later branch beyond the same fold is smaller), so nothing is lost.
+        let mut last: Vec<(u64, Known)> = Vec::new();
+        let mut known: Vec<Known> = Vec::new();
         let limit = self.o.branch_faces;
         // Buffers kept from round to round.
-        let (mut faces, mut parent, mut order, mut tin, mut size, mut visited, mut stack) =
+        let (mut faces, mut parent, mut order, mut tin, mut sub, mut visited, mut stack) =
             (vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
         let (mut cands, mut big, mut outer, mut part) = (vec![], vec![], vec![], vec![]);
         loop {
@@ -1046,8 +1050,8 @@ impl State<'_> {
             order.clear();
             tin.clear();
             tin.resize(m, 0usize);
-            size.clear();
-            size.resize(m, 1usize);
+            sub.clear();
+            sub.resize(m, 1usize);
             {
                 visited.clear();
                 visited.resize(m, false);
@@ -1076,7 +1080,7 @@ impl State<'_> {
                     let q = parent[k as usize];
                     if q != NONE {
                         let pk = self.slot[(self.gluing.partner[q as usize] / 3) as usize];
-                        size[pk as usize] += size[k as usize];
+                        sub[pk as usize] += sub[k as usize];
                     }
                 }
             }
@@ -1086,7 +1090,7 @@ impl State<'_> {
             cands.clear();
             // Slots whose subtree leaves at most `limit` faces outside it.
             big.clear();
-            big.extend((1..m).filter(|&k| m - size[k] <= limit));
+            big.extend((1..m).filter(|&k| m - sub[k] <= limit));
             self.outer_sides(i, &faces, &mut outer);
             for &e in &outer {
                 let le = self.local_side(e) as u64;
@@ -1095,23 +1099,37 @@ impl State<'_> {
                 let te = tin[se];
                 // Subtrees holding the side's face: its own and its ancestors', while small.
                 let mut k = se;
-                while parent[k] != NONE && size[k] <= limit {
-                    cands.push(pack(true, size[k], le, self.local_side(parent[k]) as u64));
+                while parent[k] != NONE && sub[k] <= limit {
+                    cands.push(pack(true, sub[k], le, self.local_side(parent[k]) as u64));
                     k = self.slot[(self.gluing.partner[parent[k] as usize] / 3) as usize] as usize;
                 }
                 // The rest outside a large subtree that does not hold it.
                 for &k in &big {
-                    if !(tin[k]..tin[k] + size[k]).contains(&te) {
+                    if !(tin[k]..tin[k] + sub[k]).contains(&te) {
                         let g = self.gluing.partner[parent[k] as usize];
-                        cands.push(pack(true, m - size[k], le, self.local_side(g) as u64));
+                        cands.push(pack(true, m - sub[k], le, self.local_side(g) as u64));
                     }
                 }
             }
             cands.sort_unstable();
+            known.clear();
+            {
+                let mut k = 0;
+                for &c in &cands {
+                    while k < last.len() && last[k].0 < c {
+                        k += 1;
+                    }
+                    known.push(if k < last.len() && last[k].0 == c {
+                        last[k].1
+                    } else {
+                        Known::Nothing
+                    });
+                }
+            }
             // After a move, the other candidates of the same size are still tried (when their
             // branch is unchanged) before the candidates are made again.
             let mut moved: Option<usize> = None;
-            'cands: for &c in &cands {
+            for (ci, &c) in cands.iter().enumerate() {
                 let (branch, size, e, g) = unpack(c);
                 let (e, g) = (global(e), global(g));
                 if moved.is_some_and(|k| size > k) {
@@ -1133,59 +1151,136 @@ impl State<'_> {
                 // the same target, unshrunk since, is blocked again; and moves `try_move`
                 // remembers as refused are refused again.
                 let to = self.island_of[(self.gluing.partner[e as usize] / 3) as usize];
-                let memo = c;
-                if dead.get(&memo) == Some(&(to, self.shrunk[to as usize])) {
+                let to_len = self.len(to as usize) as u32;
+                let shrunk = self.shrunk[to as usize];
+                if known[ci].holds(to, to_len, shrunk) {
                     continue;
                 }
                 let key = (e, g, size as u32, to);
-                if self.face_fail.contains(&key)
-                    || self.tab_fail.contains(&(key, self.len(to as usize) as u32))
-                {
+                if self.face_fail.contains(&key) {
+                    known[ci] = Known::FaceFail { to };
                     continue;
                 }
-                if branch {
-                    self.branch(g, &mut part);
+                if self.tab_fail.contains(&(key, to_len)) {
+                    known[ci] = Known::TabFail { to, to_len };
+                    continue;
+                }
+                // The part as a range of the fold tree's preorder (`order[lo..hi]`, or all but
+                // it), while the tree is this round's: the checks below do not depend on the
+                // order they visit its faces in, so the part is gathered (in the order
+                // `try_move` takes it) only for the move itself.
+                let span = if !branch {
+                    Some((0, 0, false))
+                } else if moved.is_none() {
+                    let sg = self.slot[(g / 3) as usize] as usize;
+                    Some(if parent[sg] == g {
+                        (tin[sg], tin[sg] + sub[sg], true)
+                    } else {
+                        let k = self.slot[(self.gluing.partner[g as usize] / 3) as usize] as usize;
+                        (tin[k], tin[k] + sub[k], false)
+                    })
                 } else {
-                    part.clear();
-                    part.extend_from_slice(&faces);
-                }
-                if moved.is_some() && (part.len() != size || !part.contains(&(e / 3))) {
-                    continue;
+                    None
+                };
+                let gathered = span.is_none();
+                if gathered {
+                    self.branch(g, &mut part);
+                    if part.len() != size || !part.contains(&(e / 3)) {
+                        continue;
+                    }
                 }
                 // A face already known to overlap the target along `e` blocks every part
                 // holding it.
                 if let Some(b) = &cache[self.local_side(e)]
                     && self.cache_valid(e, b)
                     && b.hits.iter().any(|&h| {
-                        if branch {
-                            part.contains(&h)
-                        } else {
-                            self.island_of[h as usize] as usize == i
+                        if self.island_of[h as usize] as usize != i {
+                            return false;
+                        }
+                        match span {
+                            _ if !branch => true,
+                            Some((lo, hi, inside)) => {
+                                (lo..hi).contains(&tin[self.slot[h as usize] as usize]) == inside
+                            }
+                            None => part.contains(&h),
                         }
                     })
                 {
-                    dead.insert(memo, (to, self.shrunk[to as usize]));
+                    known[ci] = Known::Dead { to, shrunk };
                     continue;
                 }
-                for &f in &part {
-                    if self.blocked(e, f, &mut cache) {
-                        dead.insert(memo, (to, self.shrunk[to as usize]));
-                        continue 'cands;
-                    }
+                let blocked = match span {
+                    _ if !branch => faces.iter().any(|&f| self.blocked(e, f, &mut cache)),
+                    Some((lo, hi, true)) => order[lo..hi]
+                        .iter()
+                        .any(|&k| self.blocked(e, faces[k as usize], &mut cache)),
+                    Some((lo, hi, false)) => order[..lo]
+                        .iter()
+                        .chain(&order[hi..])
+                        .any(|&k| self.blocked(e, faces[k as usize], &mut cache)),
+                    None => part.iter().any(|&f| self.blocked(e, f, &mut cache)),
+                };
+                if blocked {
+                    known[ci] = Known::Dead { to, shrunk };
+                    continue;
+                }
+                if branch && !gathered {
+                    self.branch(g, &mut part);
                 }
                 if !branch {
                     if self.try_move(e, None, true, stats) {
                         return true;
                     }
+                } else if self.try_move(e, Some((g, &part)), true, stats) {
+                    moved = Some(size);
                     continue;
                 }
-                if self.try_move(e, Some((g, &part)), true, stats) {
-                    moved = Some(size);
+                // Refused: remembered as `try_move` remembers it (unchanged by the refusal).
+                if self.face_fail.contains(&key) {
+                    known[ci] = Known::FaceFail { to };
+                } else if self.tab_fail.contains(&(key, to_len)) {
+                    known[ci] = Known::TabFail { to, to_len };
                 }
             }
             if moved.is_none() {
                 return false;
             }
+            last.clear();
+            last.extend(cands.iter().copied().zip(known.iter().copied()));
+        }
+    }
+}
+
+/// Why a dissolve candidate was passed over, while it still holds (each is a reason the
+/// candidate is passed over again: see [`State::dissolve`]).
+#[derive(Clone, Copy, Debug)]
+enum Known {
+    Nothing,
+    /// A face of the part overlaps the target, which has not lost faces since.
+    Dead {
+        to: u32,
+        shrunk: u32,
+    },
+    /// In `face_fail` (for good).
+    FaceFail {
+        to: u32,
+    },
+    /// In `tab_fail` with the target at this size.
+    TabFail {
+        to: u32,
+        to_len: u32,
+    },
+}
+
+impl Known {
+    /// Whether the reason still holds, with the candidate's target `to` now of `to_len` faces
+    /// and shrunk `shrunk` times.
+    fn holds(self, to: u32, to_len: u32, shrunk: u32) -> bool {
+        match self {
+            Known::Nothing => false,
+            Known::Dead { to: t, shrunk: s } => t == to && s == shrunk,
+            Known::FaceFail { to: t } => t == to,
+            Known::TabFail { to: t, to_len: l } => t == to && l == to_len,
         }
     }
 }
