@@ -73,6 +73,8 @@ pub struct MergeStats {
 struct Isl {
     faces: Vec<u32>,
     corners: Vec<[DVec2; 3]>,
+    /// Each face's bounds (by slot, as `corners`).
+    boxes: Vec<(DVec2, DVec2)>,
     face_grid: Grid,
     /// Sides carrying a tab in this island (ids in `tab_grid`).
     tabs: Vec<u32>,
@@ -223,7 +225,7 @@ impl State<'_> {
                 return false;
             }
             let t = &w.corners[c as usize];
-            let (tlo, thi) = bounds(t);
+            let (tlo, thi) = w.boxes[c as usize];
             boxes_overlap(lo, hi, tlo, thi, eps) && convex_overlap(poly, t, eps)
         })
     }
@@ -371,9 +373,8 @@ impl State<'_> {
         let w = self.isl[sel.island()].as_ref().unwrap();
         w.face_grid.any(lo, hi, |c| {
             if self.takes(sel, w.faces[c as usize]) {
-                let t = w.corners[c as usize];
-                let (tlo, thi) = bounds(&t);
-                faces.push((t, tlo, thi));
+                let (tlo, thi) = w.boxes[c as usize];
+                faces.push((w.corners[c as usize], tlo, thi));
             }
             false
         });
@@ -847,18 +848,19 @@ impl State<'_> {
                 let k = self.slot[face as usize] as usize;
                 let t = wf.corners[k];
                 if !m.whole {
-                    let (lo, hi) = bounds(&t);
+                    let (lo, hi) = wf.boxes[k];
                     wf.face_grid.remove(lo, hi, k as u32);
                     let last = wf.faces.len() - 1;
                     if k != last {
                         let lf = wf.faces[last];
-                        let (llo, lhi) = bounds(&wf.corners[last]);
+                        let (llo, lhi) = wf.boxes[last];
                         wf.face_grid.remove(llo, lhi, last as u32);
                         wf.face_grid.insert(llo, lhi, k as u32);
                         self.slot[lf as usize] = k as u32;
                     }
                     wf.faces.swap_remove(k);
                     wf.corners.swap_remove(k);
+                    wf.boxes.swap_remove(k);
                 }
                 let t = moved(&r, &t);
                 let id = wt.faces.len() as u32;
@@ -868,6 +870,7 @@ impl State<'_> {
                 self.slot[face as usize] = id;
                 wt.faces.push(face);
                 wt.corners.push(t);
+                wt.boxes.push((lo, hi));
             }
             let tabs = std::mem::take(&mut wf.tabs);
             for s in tabs {
@@ -973,15 +976,17 @@ impl State<'_> {
             false
         } else if checked == 0 {
             wt.face_grid.any(lo, hi, |c| {
-                let u = &wt.corners[c as usize];
-                let (ulo, uhi) = bounds(u);
-                boxes_overlap(lo, hi, ulo, uhi, eps) && convex_overlap(&t, u, eps)
+                let (ulo, uhi) = wt.boxes[c as usize];
+                boxes_overlap(lo, hi, ulo, uhi, eps)
+                    && convex_overlap(&t, &wt.corners[c as usize], eps)
             })
         } else {
-            wt.corners[checked..].iter().any(|u| {
-                let (ulo, uhi) = bounds(u);
-                boxes_overlap(lo, hi, ulo, uhi, eps) && convex_overlap(&t, u, eps)
-            })
+            wt.corners[checked..]
+                .iter()
+                .zip(&wt.boxes[checked..])
+                .any(|(u, &(ulo, uhi))| {
+                    boxes_overlap(lo, hi, ulo, uhi, eps) && convex_overlap(&t, u, eps)
+                })
         };
         b.state[lf] = (hit, to_len);
         if hit {
@@ -1037,6 +1042,7 @@ impl State<'_> {
         let (mut faces, mut parent, mut order, mut tin, mut sub, mut visited, mut stack) =
             (vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
         let (mut cands, mut big, mut outer, mut part) = (vec![], vec![], vec![], vec![]);
+        let mut buckets: Vec<Vec<u64>> = Vec::new();
         loop {
             let Some(w) = self.isl[i].as_ref() else {
                 return true;
@@ -1092,6 +1098,17 @@ impl State<'_> {
             big.clear();
             big.extend((1..m).filter(|&k| m - sub[k] <= limit));
             self.outer_sides(i, &faces, &mut outer);
+            // In the order the candidates sort in without sorting them all: the whole-island
+            // moves by side, then the branches by size (one bucket each), each bucket by side
+            // (the sides are taken in order) and then by fold side (a small sort).
+            outer.sort_unstable();
+            let sizes = limit.min(m);
+            for b in buckets.iter_mut() {
+                b.clear();
+            }
+            if buckets.len() < sizes + 1 {
+                buckets.resize_with(sizes + 1, Vec::new);
+            }
             for &e in &outer {
                 let le = self.local_side(e) as u64;
                 cands.push(pack(false, m, le, LOCAL_NONE));
@@ -1100,18 +1117,23 @@ impl State<'_> {
                 // Subtrees holding the side's face: its own and its ancestors', while small.
                 let mut k = se;
                 while parent[k] != NONE && sub[k] <= limit {
-                    cands.push(pack(true, sub[k], le, self.local_side(parent[k]) as u64));
+                    buckets[sub[k]].push(pack(true, sub[k], le, self.local_side(parent[k]) as u64));
                     k = self.slot[(self.gluing.partner[parent[k] as usize] / 3) as usize] as usize;
                 }
                 // The rest outside a large subtree that does not hold it.
                 for &k in &big {
                     if !(tin[k]..tin[k] + sub[k]).contains(&te) {
                         let g = self.gluing.partner[parent[k] as usize];
-                        cands.push(pack(true, m - sub[k], le, self.local_side(g) as u64));
+                        let s = m - sub[k];
+                        buckets[s].push(pack(true, s, le, self.local_side(g) as u64));
                     }
                 }
             }
-            cands.sort_unstable();
+            for b in buckets.iter_mut() {
+                b.sort_unstable();
+                cands.extend_from_slice(b);
+            }
+            debug_assert!(cands.is_sorted());
             known.clear();
             {
                 let mut k = 0;
@@ -1379,8 +1401,8 @@ pub fn merge_islands(
             }
             let (lo, hi) = bounds(&pts);
             let mut face_grid = Grid::with_room(cell, i.faces.len(), lo, hi);
-            for (k, t) in i.corners.iter().enumerate() {
-                let (lo, hi) = bounds(t);
+            let boxes: Vec<(DVec2, DVec2)> = i.corners.iter().map(|t| bounds(t)).collect();
+            for (k, &(lo, hi)) in boxes.iter().enumerate() {
                 face_grid.insert(lo, hi, k as u32);
             }
             let mut tab_grid = Grid::with_room(cell, sides.len(), lo, hi);
@@ -1391,6 +1413,7 @@ pub fn merge_islands(
             Some(Isl {
                 faces: i.faces,
                 corners: i.corners,
+                boxes,
                 face_grid,
                 tabs: sides,
                 tab_grid,

@@ -9,9 +9,9 @@
 
 use crate::gluing::Gluing;
 use crate::islands::Net;
+use crate::overlap::FastMap as HashMap;
 use glam::DVec2;
 use mesh::topology::UnionFind;
-use std::collections::HashMap;
 
 /// The boundary of one island: its sides (half-edges) and, for each, the next side along the
 /// boundary (island on the left), when the boundary closes there.
@@ -46,7 +46,7 @@ pub fn boundary(net: &Net, gluing: &Gluing, island: usize) -> Boundary {
         .iter()
         .map(|&(k, i, _)| (uf.find(3 * k + i), uf.find(3 * k + (i + 1) % 3)))
         .collect();
-    let mut from: HashMap<u32, Vec<usize>> = HashMap::new();
+    let mut from: HashMap<u32, Vec<usize>> = HashMap::default();
     for (s, &(a, _)) in ends.iter().enumerate() {
         from.entry(a).or_default().push(s);
     }

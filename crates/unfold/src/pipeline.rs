@@ -17,6 +17,7 @@ use crate::labels::{
 };
 use crate::layout::{PageSpec, best_orientation, layout};
 use crate::outline::cut_loops;
+use crate::overlap::FastMap as HashMap;
 use crate::split::{balanced_fold, cut_fold, fold_path};
 use crate::stocks::{StockError, StockSet, assign_stocks};
 use crate::tabs::{Tab, TabMode, TabOptions, place_tabs};
@@ -25,7 +26,6 @@ use glam::{DVec2, DVec3};
 use mesh::Mesh;
 use progress::Progress;
 use rayon::prelude::*;
-use std::collections::HashMap;
 
 /// How model millimetres become paper millimetres.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
@@ -600,7 +600,7 @@ pub fn papercraft(
     for (k, &i) in island_order.iter().enumerate() {
         island_name[i] = island_id(k);
     }
-    let mut number: HashMap<u32, usize> = HashMap::new();
+    let mut number: HashMap<u32, usize> = HashMap::default();
     let mut edge_numbers = Vec::new();
     for &i in &island_order {
         for &f in &net.islands[i].faces {
@@ -1082,7 +1082,7 @@ fn count_overlaps(pieces: &[Piece], eps: f64) -> usize {
         .iter()
         .map(|p| p.polygon.iter().map(|q| DVec2::new(q[0], q[1])).collect())
         .collect();
-    let mut by_page: HashMap<usize, Vec<usize>> = HashMap::new();
+    let mut by_page: HashMap<usize, Vec<usize>> = HashMap::default();
     for (i, p) in pieces.iter().enumerate() {
         by_page.entry(p.page).or_default().push(i);
     }

@@ -175,8 +175,14 @@ fn each_shape(
     let (full, lowest) = heights(l, options);
     let (aa, na) = end_angles(free_a);
     let (ab, nb) = end_angles(free_b);
-    let cot = |d: f64| 1.0 / d.to_radians().tan();
-    let (ca, cb) = (aa.map(cot), ab.map(cot));
+    let cot = cot_deg;
+    let (mut ca, mut cb) = ([0.0; 4], [0.0; 4]);
+    for k in 0..na {
+        ca[k] = cot(aa[k]);
+    }
+    for k in 0..nb {
+        cb[k] = cot(ab[k]);
+    }
     let steep = |free: f64| STEEP.map(|d| if d < free - 0.5 { cot(d) } else { f64::NAN });
     let (sa, sb) = (steep(free_a), steep(free_b));
     let u = (b - a) / l;
@@ -236,14 +242,22 @@ impl std::ops::Deref for Shapes {
     }
 }
 
-/// The owner face of the first placed tab of `ix` that `poly` overlaps.
-fn tab_hit(poly: &[DVec2; 4], ix: &IslandIndex, eps: f64, cand: &mut Vec<u32>) -> Option<u32> {
+/// The owner face of the first placed tab of `ix` (in placing order) that `poly` overlaps.
+fn tab_hit(poly: &[DVec2; 4], ix: &IslandIndex, eps: f64, _cand: &mut Vec<u32>) -> Option<u32> {
     let (lo, hi) = bounds(poly);
-    ix.tabs.query(lo, hi, cand);
-    cand.iter().find_map(|&c| {
-        let (side, ref other) = ix.tab_list[c as usize];
-        (!ix.dead[c as usize] && convex_overlap(poly, other, eps)).then_some(side / 3)
-    })
+    // The grid's ids are placing indices, inserted in increasing order and never removed: the
+    // first in a sorted query is the least that overlaps, found without sorting.
+    let mut first: Option<u32> = None;
+    ix.tabs.any(lo, hi, |c| {
+        if first.is_some_and(|f| c > f) || ix.dead[c as usize] {
+            return false;
+        }
+        if convex_overlap(poly, &ix.tab_list[c as usize].1, eps) {
+            first = Some(c);
+        }
+        false
+    });
+    first.map(|c| ix.tab_list[c as usize].0 / 3)
 }
 
 /// The ids (in `ix.tab_list`) of every live placed tab of `ix` that `poly` overlaps.
@@ -264,14 +278,23 @@ fn face_hit(
     eps: f64,
     cand: &mut Vec<u32>,
 ) -> Option<u32> {
+    let _ = cand;
     let (lo, hi) = bounds(poly);
-    ix.faces.query(lo, hi, cand);
-    cand.iter().find_map(|&c| {
+    // Face slots were inserted in increasing order and are never removed: the first in a
+    // sorted query is the least that overlaps, found without sorting.
+    let mut first: Option<u32> = None;
+    ix.faces.any(lo, hi, |c| {
+        if first.is_some_and(|f| c > f) {
+            return false;
+        }
         let tri = &isl.corners[c as usize];
         let (tlo, thi) = bounds(tri);
-        (boxes_overlap(lo, hi, tlo, thi, eps) && convex_overlap(poly, tri, eps))
-            .then(|| isl.faces[c as usize])
-    })
+        if boxes_overlap(lo, hi, tlo, thi, eps) && convex_overlap(poly, tri, eps) {
+            first = Some(c);
+        }
+        false
+    });
+    first.map(|c| isl.faces[c as usize])
 }
 
 /// The best tab on side `s` (the tallest, then steepest, clear of the island's faces and, with
@@ -416,6 +439,19 @@ pub fn free_angle(
         false
     });
     best.to_degrees()
+}
+
+/// `1 / tan(d degrees)`, the cotangents of the fixed base angles ([`ANGLES`], [`STEEP`])
+/// computed once (the same expression, so the same bits).
+fn cot_deg(d: f64) -> f64 {
+    static FIXED: std::sync::LazyLock<[(f64, f64); 5]> = std::sync::LazyLock::new(|| {
+        [ANGLES[0], ANGLES[1], ANGLES[2], STEEP[0], STEEP[1]]
+            .map(|d| (d, 1.0 / d.to_radians().tan()))
+    });
+    FIXED
+        .iter()
+        .find(|x| x.0 == d)
+        .map_or_else(|| 1.0 / d.to_radians().tan(), |x| x.1)
 }
 
 /// The base angles tried at an end whose free angle is `free` degrees, steepest first: 60, 45
