@@ -145,6 +145,30 @@ impl Net {
         }
     }
 
+    /// [`Net::reindex`] for a net that was indexed before only `changed` islands changed
+    /// their face lists: their faces are indexed again, and closed seams on their faces that no
+    /// longer lie in one island are reopened (the rest of the net is as it was).
+    pub fn reindex_islands(&mut self, changed: &[usize]) {
+        for &i in changed {
+            for (k, &f) in self.islands[i].faces.iter().enumerate() {
+                self.face_island[f as usize] = i as u32;
+                self.face_slot[f as usize] = k as u32;
+            }
+        }
+        for &i in changed {
+            for &f in &self.islands[i].faces {
+                for h in 3 * f as usize..3 * f as usize + 3 {
+                    if self.closed[h] {
+                        let p = self.partner_of_closed[h];
+                        if self.face_island[h / 3] != self.face_island[(p / 3) as usize] {
+                            self.closed[h] = false;
+                        }
+                    }
+                }
+            }
+        }
+    }
+
     /// The plane position of half-edge `h`'s two ends in its island's frame.
     pub fn side(&self, h: u32) -> (DVec2, DVec2) {
         let f = (h / 3) as usize;

@@ -142,6 +142,7 @@ pub fn cut_fold(net: &mut Net, gluing: &Gluing, h: u32) -> usize {
     }
     net.islands[island] = keep;
     net.islands.push(moved);
-    net.reindex();
+    // Only these two islands changed.
+    net.reindex_islands(&[island, net.islands.len() - 1]);
     net.islands.len() - 1
 }
