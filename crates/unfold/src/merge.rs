@@ -1249,6 +1249,7 @@ impl State<'_> {
                 if branch && !gathered {
                     self.branch(g, &mut part);
                 }
+                let before = (stats.refused_faces, stats.refused_tabs);
                 if !branch {
                     if self.try_move(e, None, true, stats) {
                         return true;
@@ -1257,10 +1258,11 @@ impl State<'_> {
                     moved = Some(size);
                     continue;
                 }
-                // Refused: remembered as `try_move` remembers it (unchanged by the refusal).
-                if self.face_fail.contains(&key) {
+                // Refused: remembered as `try_move` remembers it (a refusal for overlapping
+                // faces in `face_fail`, for want of tab room in `tab_fail`).
+                if stats.refused_faces > before.0 {
                     known[ci] = Known::FaceFail { to };
-                } else if self.tab_fail.contains(&(key, to_len)) {
+                } else if stats.refused_tabs > before.1 {
                     known[ci] = Known::TabFail { to, to_len };
                 }
             }
