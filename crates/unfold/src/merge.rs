@@ -32,6 +32,7 @@ use crate::islands::{Island, Net};
 use crate::overlap::{FastSet, Grid, bounds, boxes_overlap, convex_overlap};
 use crate::tabs::{Tab, TabMode, TabOptions, shapes};
 use glam::DVec2;
+use rayon::prelude::*;
 
 /// Settings for [`merge_islands`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -1393,10 +1394,13 @@ pub fn merge_islands(
     }
     let islands = net.islands.len();
     // The islands move into the state (and back into the net at the end).
+    // (Their grids built in parallel, each the same on any thread.)
+    let tab_ref = &tab;
     let isl: Vec<Option<Isl>> = std::mem::take(&mut net.islands)
-        .into_iter()
-        .zip(island_tabs)
+        .into_par_iter()
+        .zip(island_tabs.into_par_iter())
         .map(|(i, sides)| {
+            let tab = tab_ref;
             let mut pts: Vec<DVec2> = i.corners.iter().flatten().copied().collect();
             for &s in &sides {
                 pts.extend_from_slice(&tab[s as usize].unwrap().0);

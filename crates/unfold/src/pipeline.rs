@@ -387,26 +387,31 @@ pub fn papercraft(
         options.tabs.height_mm
     };
     let (avail_w, avail_h) = (pw - 2.0 * tab_h, ph - 2.0 * tab_h);
-    let mut worst: Option<(f64, f64, f64)> = None; // (fit factor, w, h)
-    for f in 0..faces.len() {
-        let t = place_face(
-            pos[faces[f][0] as usize],
-            pos[faces[f][1] as usize],
-            pos[faces[f][2] as usize],
-        );
-        let boxes = crate::geom::hull_boxes(&t);
-        let mut best: Option<(f64, f64, f64)> = None;
-        for o in boxes {
-            for (w, h) in [(o.width, o.height), (o.height, o.width)] {
-                let fit = (avail_w / w.max(1e-12)).min(avail_h / h.max(1e-12));
-                if best.is_none_or(|b| fit > b.0) {
-                    best = Some((fit, w, h));
+    // Each face's best fit (in parallel), then the worst of them in face order.
+    let fits: Vec<Option<(f64, f64, f64)>> = faces
+        .par_iter()
+        .map(|face| {
+            let t = place_face(
+                pos[face[0] as usize],
+                pos[face[1] as usize],
+                pos[face[2] as usize],
+            );
+            let boxes = crate::geom::hull_boxes(&t);
+            let mut best: Option<(f64, f64, f64)> = None;
+            for o in boxes {
+                for (w, h) in [(o.width, o.height), (o.height, o.width)] {
+                    let fit = (avail_w / w.max(1e-12)).min(avail_h / h.max(1e-12));
+                    if best.is_none_or(|b| fit > b.0) {
+                        best = Some((fit, w, h));
+                    }
                 }
             }
-        }
-        if let Some(b) = best
-            && worst.is_none_or(|w| b.0 < w.0)
-        {
+            best
+        })
+        .collect();
+    let mut worst: Option<(f64, f64, f64)> = None; // (fit factor, w, h)
+    for b in fits.into_iter().flatten() {
+        if worst.is_none_or(|w| b.0 < w.0) {
             worst = Some(b);
         }
     }
@@ -1078,9 +1083,17 @@ fn draw_page(ctx: &DrawContext, islands: &[usize], out: &mut Page) -> DrawnPage 
 
 /// Pairs of pieces on the same page that overlap (the unfolder's own test, over a grid).
 fn count_overlaps(pieces: &[Piece], eps: f64) -> usize {
-    let polys: Vec<Vec<DVec2>> = pieces
-        .iter()
-        .map(|p| p.polygon.iter().map(|q| DVec2::new(q[0], q[1])).collect())
+    // Every corner in one buffer, each piece a range of it, with its bounds.
+    let mut pts: Vec<DVec2> = Vec::with_capacity(4 * pieces.len());
+    let mut span: Vec<(usize, usize)> = Vec::with_capacity(pieces.len());
+    for p in pieces {
+        let start = pts.len();
+        pts.extend(p.polygon.iter().map(|q| DVec2::new(q[0], q[1])));
+        span.push((start, pts.len()));
+    }
+    let poly = |i: usize| &pts[span[i].0..span[i].1];
+    let bnd: Vec<(DVec2, DVec2)> = (0..pieces.len())
+        .map(|i| crate::overlap::bounds(poly(i)))
         .collect();
     let mut by_page: HashMap<usize, Vec<usize>> = HashMap::default();
     for (i, p) in pieces.iter().enumerate() {
@@ -1091,30 +1104,27 @@ fn count_overlaps(pieces: &[Piece], eps: f64) -> usize {
     pages
         .par_iter()
         .map(|list| {
-            let (lo, hi) = list
-                .iter()
-                .map(|&i| crate::overlap::bounds(&polys[i]))
-                .fold(
-                    (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
-                    |(l, h), (a, b)| (l.min(a), h.max(b)),
-                );
+            let (lo, hi) = list.iter().map(|&i| bnd[i]).fold(
+                (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+                |(l, h), (a, b)| (l.min(a), h.max(b)),
+            );
             let mut grid = crate::overlap::Grid::with_room(5.0, list.len(), lo, hi);
             for (k, &i) in list.iter().enumerate() {
-                let (lo, hi) = crate::overlap::bounds(&polys[i]);
+                let (lo, hi) = bnd[i];
                 grid.insert(lo, hi, k as u32);
             }
             list.par_iter()
                 .enumerate()
                 .map(|(k, &i)| {
-                    let (lo, hi) = crate::overlap::bounds(&polys[i]);
+                    let (lo, hi) = bnd[i];
                     let mut count = 0;
                     grid.any(lo, hi, |c| {
+                        let j = list[c as usize];
+                        let (clo, chi) = bnd[j];
+                        // Boxes apart (strictly) mean polygons apart: the test would say so.
                         if (c as usize) > k
-                            && crate::overlap::convex_overlap(
-                                &polys[i],
-                                &polys[list[c as usize]],
-                                eps,
-                            )
+                            && !(hi.x < clo.x || hi.y < clo.y || lo.x > chi.x || lo.y > chi.y)
+                            && crate::overlap::convex_overlap(poly(i), poly(j), eps)
                         {
                             count += 1;
                         }

@@ -494,9 +494,10 @@ pub fn place_tabs(
         g.iter().sum::<f64>() / g.len().max(1) as f64
     };
     let cell = (1.5 * mean).max(options.height_mm).max(1e-6);
+    // Each island's own grids (built in parallel, each the same on any thread).
     let mut index: Vec<IslandIndex> = net
         .islands
-        .iter()
+        .par_iter()
         .map(|isl| {
             let (lo, hi) = bounds(isl.corners.as_flattened());
             let mut g = Grid::with_room(cell, isl.corners.len(), lo, hi);
