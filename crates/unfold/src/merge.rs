@@ -1367,6 +1367,9 @@ struct Blocked {
     hits: Vec<u32>,
 }
 
+/// Face grid cells, in mean edge lengths.
+const FACE_CELL: f64 = 1.0;
+
 /// Joins islands of `net` while the net keeps every law (see the module docs). `tabs` are the
 /// placed tabs (one per cut edge in [`TabMode::One`]); returns the new tabs, in the new island
 /// frames, sorted by side.
@@ -1386,6 +1389,9 @@ pub fn merge_islands(
         g.iter().sum::<f64>() / g.len().max(1) as f64
     };
     let cell = (1.5 * mean).max(options.tabs.height_mm).max(1e-6);
+    // Faces in cells of their own size: every look-up of the face grids asks only whether
+    // something is there (or the least free angle), which no cell size changes.
+    let face_cell = (FACE_CELL * mean).max(1e-6);
     let mut tab: Vec<Option<([DVec2; 4], f64)>> = vec![None; 3 * n];
     let mut island_tabs: Vec<Vec<u32>> = vec![Vec::new(); net.islands.len()];
     for t in &tabs {
@@ -1406,7 +1412,7 @@ pub fn merge_islands(
                 pts.extend_from_slice(&tab[s as usize].unwrap().0);
             }
             let (lo, hi) = bounds(&pts);
-            let mut face_grid = Grid::with_room(cell, i.faces.len(), lo, hi);
+            let mut face_grid = Grid::with_room(face_cell, i.faces.len(), lo, hi);
             let boxes: Vec<(DVec2, DVec2)> = i.corners.iter().map(|t| bounds(t)).collect();
             for (k, &(lo, hi)) in boxes.iter().enumerate() {
                 face_grid.insert(lo, hi, k as u32);

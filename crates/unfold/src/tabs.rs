@@ -500,7 +500,9 @@ pub fn place_tabs(
         .par_iter()
         .map(|isl| {
             let (lo, hi) = bounds(isl.corners.as_flattened());
-            let mut g = Grid::with_room(cell, isl.corners.len(), lo, hi);
+            // Faces in cells of their own size (every look-up of this grid asks for the
+            // least overlapping id or the least free angle, which no cell size changes).
+            let mut g = Grid::with_room(mean.max(1e-6), isl.corners.len(), lo, hi);
             for (k, t) in isl.corners.iter().enumerate() {
                 let (lo, hi) = bounds(t);
                 g.insert(lo, hi, k as u32);
