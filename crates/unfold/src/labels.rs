@@ -323,6 +323,62 @@ impl LabelSpace {
         }
     }
 
+    /// `(meets_box(.., CLEAR_MM), meets_box(.., 0.0))` for label `id` and box `q` (bounds
+    /// `lo`..`hi`) in one pass, with the same arithmetic (the second is false when the first
+    /// is).
+    fn meets_box_both(&self, id: u32, q: &Rect, lo: DVec2, hi: DVec2) -> (bool, bool) {
+        let clear = CLEAR_MM;
+        let id = id as usize;
+        if id < DISC {
+            let (b, blo, bhi) = &self.boxes[id];
+            let apart = blo.x > hi.x + clear
+                || blo.y > hi.y + clear
+                || bhi.x + clear < lo.x
+                || bhi.y + clear < lo.y;
+            if apart {
+                return (false, false);
+            }
+            let d = b.c - q.c;
+            let mut over = true;
+            for axis in [q.u, q.u.perp(), b.u, b.u.perp()] {
+                let lhs = d.dot(axis).abs();
+                let reach = q.reach(axis) + b.reach(axis);
+                let near = lhs < reach + clear;
+                if !near {
+                    return (false, false);
+                }
+                over &= lhs < reach + 0.0;
+            }
+            let apart = blo.x > hi.x + 0.0
+                || blo.y > hi.y + 0.0
+                || bhi.x + 0.0 < lo.x
+                || bhi.y + 0.0 < lo.y;
+            (true, over && !apart)
+        } else {
+            let (c, r) = self.discs[id - DISC];
+            let apart = c.x - r > hi.x + clear
+                || c.y - r > hi.y + clear
+                || c.x + r + clear < lo.x
+                || c.y + r + clear < lo.y;
+            if apart {
+                return (false, false);
+            }
+            let d = c - q.c;
+            let x = (d.dot(q.u).abs() - q.hu).max(0.0);
+            let y = (d.dot(q.u.perp()).abs() - q.hv).max(0.0);
+            let dd = x * x + y * y;
+            let near = dd < (r + clear) * (r + clear);
+            if !near {
+                return (false, false);
+            }
+            let apart = c.x - r > hi.x + 0.0
+                || c.y - r > hi.y + 0.0
+                || c.x + r + 0.0 < lo.x
+                || c.y + r + 0.0 < lo.y;
+            (true, !apart && dd < (r + 0.0) * (r + 0.0))
+        }
+    }
+
     /// Whether a text box `q` would keep clear of every label here.
     pub fn box_is_free(&self, q: &[DVec2; 4]) -> bool {
         let (lo, hi) = bounds(q);
@@ -338,12 +394,9 @@ impl LabelSpace {
         let q = &Rect::of(q);
         let mut sum = 0;
         self.any_near(lo, hi, |id| {
-            if self.meets_box(id, q, lo, hi, CLEAR_MM) {
-                sum += if self.meets_box(id, q, lo, hi, 0.0) {
-                    1 << 16
-                } else {
-                    1
-                };
+            let (near, over) = self.meets_box_both(id, q, lo, hi);
+            if near {
+                sum += if over { 1 << 16 } else { 1 };
             }
             sum >= bound
         });
