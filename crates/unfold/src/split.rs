@@ -11,20 +11,39 @@ use crate::gluing::Gluing;
 use crate::islands::{Island, Net};
 use std::collections::VecDeque;
 
-fn tree(net: &Net, gluing: &Gluing, island: usize) -> Vec<Vec<(u32, u32)>> {
-    // For each slot, (neighbour slot, half-edge from this face).
+/// The fold tree of one island: for each slot, its (neighbour slot, half-edge from this face)
+/// pairs in side order (at most three: one allocation for the island, not one per face).
+struct Tree(Vec<([(u32, u32); 3], u8)>);
+
+impl Tree {
+    fn len(&self) -> usize {
+        self.0.len()
+    }
+}
+
+impl std::ops::Index<usize> for Tree {
+    type Output = [(u32, u32)];
+    fn index(&self, k: usize) -> &[(u32, u32)] {
+        let (list, n) = &self.0[k];
+        &list[..*n as usize]
+    }
+}
+
+fn tree(net: &Net, gluing: &Gluing, island: usize) -> Tree {
     let isl = &net.islands[island];
-    let mut adj = vec![Vec::new(); isl.faces.len()];
+    let mut adj = vec![([(0u32, 0u32); 3], 0u8); isl.faces.len()];
     for (k, &f) in isl.faces.iter().enumerate() {
         for i in 0..3 {
             let h = 3 * f + i;
             if net.fold[h as usize] {
                 let g = gluing.partner[h as usize] / 3;
-                adj[k].push((net.face_slot[g as usize], h));
+                let (list, n) = &mut adj[k];
+                list[*n as usize] = (net.face_slot[g as usize], h);
+                *n += 1;
             }
         }
     }
-    adj
+    Tree(adj)
 }
 
 /// The folds on the tree path from face `from` to face `to` of one island, in order.
