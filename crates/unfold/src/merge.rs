@@ -957,13 +957,13 @@ impl State<'_> {
                 to,
                 shrunk: self.shrunk[to],
                 r: join_motion(p0, p1, q0, q1),
-                state: vec![(false, 0); cache.len() / 3],
+                state: vec![0; cache.len() / 3],
                 hits: Vec::new(),
             });
         }
         let lf = self.local[f as usize] as usize;
         let b = cache[ke].as_mut().unwrap();
-        let (blocked, checked) = b.state[lf];
+        let (blocked, checked) = (b.state[lf] & 1 == 1, (b.state[lf] >> 1) as usize);
         if blocked || checked == to_len {
             return blocked;
         }
@@ -989,7 +989,7 @@ impl State<'_> {
                     boxes_overlap(lo, hi, ulo, uhi, eps) && convex_overlap(&t, u, eps)
                 })
         };
-        b.state[lf] = (hit, to_len);
+        b.state[lf] = ((to_len as u32) << 1) | hit as u32;
         if hit {
             b.hits.push(f);
         }
@@ -1360,9 +1360,10 @@ struct Blocked {
     to: usize,
     shrunk: u32,
     r: Rigid,
-    /// By face (its index in the dissolving island, [`State::local`]): whether it overlaps,
-    /// and how many faces of `to` it was checked against.
-    state: Vec<(bool, usize)>,
+    /// By face (its index in the dissolving island, [`State::local`]): whether it overlaps
+    /// (bit 0), and how many faces of `to` it was checked against (the bits above; islands
+    /// stay far below 2^31 faces).
+    state: Vec<u32>,
     /// The faces found to overlap, in the order found.
     hits: Vec<u32>,
 }
