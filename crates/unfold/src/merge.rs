@@ -445,16 +445,9 @@ impl State<'_> {
         {
             return false;
         }
-        // The moving part.
-        let whole_faces;
-        let part: &[u32] = match cut {
-            None => {
-                whole_faces = self.isl[from].as_ref().unwrap().faces.clone();
-                &whole_faces
-            }
-            Some((_, p)) => p,
-        };
-        let key = (e, cut.map_or(NONE, |c| c.0), part.len() as u32, to as u32);
+        // Moves remembered as refused first (the part's size is known without gathering it).
+        let part_len = cut.map_or_else(|| self.len(from), |c| c.1.len());
+        let key = (e, cut.map_or(NONE, |c| c.0), part_len as u32, to as u32);
         if self.face_fail.contains(&key) {
             stats.refused_faces += 1;
             return false;
@@ -464,6 +457,15 @@ impl State<'_> {
             stats.refused_tabs += 1;
             return false;
         }
+        // The moving part.
+        let whole_faces;
+        let part: &[u32] = match cut {
+            None => {
+                whole_faces = self.isl[from].as_ref().unwrap().faces.clone();
+                &whole_faces
+            }
+            Some((_, p)) => p,
+        };
         let cut = cut.map(|c| c.0);
         for &f in part {
             self.in_part[f as usize] = true;
