@@ -29,9 +29,10 @@ use crate::flatten::join_motion;
 use crate::geom::{Rigid, convex_hull, fitting_box};
 use crate::gluing::{Gluing, NONE};
 use crate::islands::{Island, Net};
-use crate::overlap::{FastMap, FastSet, Grid, bounds, boxes_overlap, convex_overlap};
+use crate::overlap::{FastSet, Grid, bounds, boxes_overlap, convex_overlap};
 use crate::tabs::{Tab, TabMode, TabOptions, shapes};
 use glam::DVec2;
+use rayon::prelude::*;
 
 /// Settings for [`merge_islands`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -73,6 +74,8 @@ pub struct MergeStats {
 struct Isl {
     faces: Vec<u32>,
     corners: Vec<[DVec2; 3]>,
+    /// Each face's bounds (by slot, as `corners`).
+    boxes: Vec<(DVec2, DVec2)>,
     face_grid: Grid,
     /// Sides carrying a tab in this island (ids in `tab_grid`).
     tabs: Vec<u32>,
@@ -223,7 +226,7 @@ impl State<'_> {
                 return false;
             }
             let t = &w.corners[c as usize];
-            let (tlo, thi) = bounds(t);
+            let (tlo, thi) = w.boxes[c as usize];
             boxes_overlap(lo, hi, tlo, thi, eps) && convex_overlap(poly, t, eps)
         })
     }
@@ -371,9 +374,8 @@ impl State<'_> {
         let w = self.isl[sel.island()].as_ref().unwrap();
         w.face_grid.any(lo, hi, |c| {
             if self.takes(sel, w.faces[c as usize]) {
-                let t = w.corners[c as usize];
-                let (tlo, thi) = bounds(&t);
-                faces.push((t, tlo, thi));
+                let (tlo, thi) = w.boxes[c as usize];
+                faces.push((w.corners[c as usize], tlo, thi));
             }
             false
         });
@@ -443,16 +445,9 @@ impl State<'_> {
         {
             return false;
         }
-        // The moving part.
-        let whole_faces;
-        let part: &[u32] = match cut {
-            None => {
-                whole_faces = self.isl[from].as_ref().unwrap().faces.clone();
-                &whole_faces
-            }
-            Some((_, p)) => p,
-        };
-        let key = (e, cut.map_or(NONE, |c| c.0), part.len() as u32, to as u32);
+        // Moves remembered as refused first (the part's size is known without gathering it).
+        let part_len = cut.map_or_else(|| self.len(from), |c| c.1.len());
+        let key = (e, cut.map_or(NONE, |c| c.0), part_len as u32, to as u32);
         if self.face_fail.contains(&key) {
             stats.refused_faces += 1;
             return false;
@@ -462,6 +457,15 @@ impl State<'_> {
             stats.refused_tabs += 1;
             return false;
         }
+        // The moving part.
+        let whole_faces;
+        let part: &[u32] = match cut {
+            None => {
+                whole_faces = self.isl[from].as_ref().unwrap().faces.clone();
+                &whole_faces
+            }
+            Some((_, p)) => p,
+        };
         let cut = cut.map(|c| c.0);
         for &f in part {
             self.in_part[f as usize] = true;
@@ -847,18 +851,19 @@ impl State<'_> {
                 let k = self.slot[face as usize] as usize;
                 let t = wf.corners[k];
                 if !m.whole {
-                    let (lo, hi) = bounds(&t);
+                    let (lo, hi) = wf.boxes[k];
                     wf.face_grid.remove(lo, hi, k as u32);
                     let last = wf.faces.len() - 1;
                     if k != last {
                         let lf = wf.faces[last];
-                        let (llo, lhi) = bounds(&wf.corners[last]);
+                        let (llo, lhi) = wf.boxes[last];
                         wf.face_grid.remove(llo, lhi, last as u32);
                         wf.face_grid.insert(llo, lhi, k as u32);
                         self.slot[lf as usize] = k as u32;
                     }
                     wf.faces.swap_remove(k);
                     wf.corners.swap_remove(k);
+                    wf.boxes.swap_remove(k);
                 }
                 let t = moved(&r, &t);
                 let id = wt.faces.len() as u32;
@@ -868,6 +873,7 @@ impl State<'_> {
                 self.slot[face as usize] = id;
                 wt.faces.push(face);
                 wt.corners.push(t);
+                wt.boxes.push((lo, hi));
             }
             let tabs = std::mem::take(&mut wf.tabs);
             for s in tabs {
@@ -953,13 +959,13 @@ impl State<'_> {
                 to,
                 shrunk: self.shrunk[to],
                 r: join_motion(p0, p1, q0, q1),
-                state: vec![(false, 0); cache.len() / 3],
+                state: vec![0; cache.len() / 3],
                 hits: Vec::new(),
             });
         }
         let lf = self.local[f as usize] as usize;
         let b = cache[ke].as_mut().unwrap();
-        let (blocked, checked) = b.state[lf];
+        let (blocked, checked) = (b.state[lf] & 1 == 1, (b.state[lf] >> 1) as usize);
         if blocked || checked == to_len {
             return blocked;
         }
@@ -973,17 +979,19 @@ impl State<'_> {
             false
         } else if checked == 0 {
             wt.face_grid.any(lo, hi, |c| {
-                let u = &wt.corners[c as usize];
-                let (ulo, uhi) = bounds(u);
-                boxes_overlap(lo, hi, ulo, uhi, eps) && convex_overlap(&t, u, eps)
+                let (ulo, uhi) = wt.boxes[c as usize];
+                boxes_overlap(lo, hi, ulo, uhi, eps)
+                    && convex_overlap(&t, &wt.corners[c as usize], eps)
             })
         } else {
-            wt.corners[checked..].iter().any(|u| {
-                let (ulo, uhi) = bounds(u);
-                boxes_overlap(lo, hi, ulo, uhi, eps) && convex_overlap(&t, u, eps)
-            })
+            wt.corners[checked..]
+                .iter()
+                .zip(&wt.boxes[checked..])
+                .any(|(u, &(ulo, uhi))| {
+                    boxes_overlap(lo, hi, ulo, uhi, eps) && convex_overlap(&t, u, eps)
+                })
         };
-        b.state[lf] = (hit, to_len);
+        b.state[lf] = ((to_len as u32) << 1) | hit as u32;
         if hit {
             b.hits.push(f);
         }
@@ -1026,13 +1034,18 @@ impl State<'_> {
         };
         let mut cache: Vec<Option<Blocked>> = Vec::new();
         cache.resize_with(3 * start, || None);
-        // Candidates found blocked (packed) -> (target, its shrink count).
-        let mut dead: FastMap<u64, (u32, u32)> = Default::default();
+        // What each candidate of the last round was found to be (`Known`), by candidate,
+        // sorted as the candidates are: carried over to the same candidate of the next round.
+        // A candidate that is not made again in a round is never made again (its branch only
+        // loses faces, so a later branch beyond the same fold is smaller), so nothing is lost.
+        let mut last: Vec<(u64, Known)> = Vec::new();
+        let mut known: Vec<Known> = Vec::new();
         let limit = self.o.branch_faces;
         // Buffers kept from round to round.
-        let (mut faces, mut parent, mut order, mut tin, mut size, mut visited, mut stack) =
+        let (mut faces, mut parent, mut order, mut tin, mut sub, mut visited, mut stack) =
             (vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
         let (mut cands, mut big, mut outer, mut part) = (vec![], vec![], vec![], vec![]);
+        let mut buckets: Vec<Vec<u64>> = Vec::new();
         loop {
             let Some(w) = self.isl[i].as_ref() else {
                 return true;
@@ -1046,8 +1059,8 @@ impl State<'_> {
             order.clear();
             tin.clear();
             tin.resize(m, 0usize);
-            size.clear();
-            size.resize(m, 1usize);
+            sub.clear();
+            sub.resize(m, 1usize);
             {
                 visited.clear();
                 visited.resize(m, false);
@@ -1076,7 +1089,7 @@ impl State<'_> {
                     let q = parent[k as usize];
                     if q != NONE {
                         let pk = self.slot[(self.gluing.partner[q as usize] / 3) as usize];
-                        size[pk as usize] += size[k as usize];
+                        sub[pk as usize] += sub[k as usize];
                     }
                 }
             }
@@ -1086,8 +1099,19 @@ impl State<'_> {
             cands.clear();
             // Slots whose subtree leaves at most `limit` faces outside it.
             big.clear();
-            big.extend((1..m).filter(|&k| m - size[k] <= limit));
+            big.extend((1..m).filter(|&k| m - sub[k] <= limit));
             self.outer_sides(i, &faces, &mut outer);
+            // In the order the candidates sort in without sorting them all: the whole-island
+            // moves by side, then the branches by size (one bucket each), each bucket by side
+            // (the sides are taken in order) and then by fold side (a small sort).
+            outer.sort_unstable();
+            let sizes = limit.min(m);
+            for b in buckets.iter_mut() {
+                b.clear();
+            }
+            if buckets.len() < sizes + 1 {
+                buckets.resize_with(sizes + 1, Vec::new);
+            }
             for &e in &outer {
                 let le = self.local_side(e) as u64;
                 cands.push(pack(false, m, le, LOCAL_NONE));
@@ -1095,23 +1119,42 @@ impl State<'_> {
                 let te = tin[se];
                 // Subtrees holding the side's face: its own and its ancestors', while small.
                 let mut k = se;
-                while parent[k] != NONE && size[k] <= limit {
-                    cands.push(pack(true, size[k], le, self.local_side(parent[k]) as u64));
+                while parent[k] != NONE && sub[k] <= limit {
+                    buckets[sub[k]].push(pack(true, sub[k], le, self.local_side(parent[k]) as u64));
                     k = self.slot[(self.gluing.partner[parent[k] as usize] / 3) as usize] as usize;
                 }
                 // The rest outside a large subtree that does not hold it.
                 for &k in &big {
-                    if !(tin[k]..tin[k] + size[k]).contains(&te) {
+                    if !(tin[k]..tin[k] + sub[k]).contains(&te) {
                         let g = self.gluing.partner[parent[k] as usize];
-                        cands.push(pack(true, m - size[k], le, self.local_side(g) as u64));
+                        let s = m - sub[k];
+                        buckets[s].push(pack(true, s, le, self.local_side(g) as u64));
                     }
                 }
             }
-            cands.sort_unstable();
+            for b in buckets.iter_mut() {
+                b.sort_unstable();
+                cands.extend_from_slice(b);
+            }
+            debug_assert!(cands.is_sorted());
+            known.clear();
+            {
+                let mut k = 0;
+                for &c in &cands {
+                    while k < last.len() && last[k].0 < c {
+                        k += 1;
+                    }
+                    known.push(if k < last.len() && last[k].0 == c {
+                        last[k].1
+                    } else {
+                        Known::Nothing
+                    });
+                }
+            }
             // After a move, the other candidates of the same size are still tried (when their
             // branch is unchanged) before the candidates are made again.
             let mut moved: Option<usize> = None;
-            'cands: for &c in &cands {
+            for (ci, &c) in cands.iter().enumerate() {
                 let (branch, size, e, g) = unpack(c);
                 let (e, g) = (global(e), global(g));
                 if moved.is_some_and(|k| size > k) {
@@ -1133,59 +1176,138 @@ impl State<'_> {
                 // the same target, unshrunk since, is blocked again; and moves `try_move`
                 // remembers as refused are refused again.
                 let to = self.island_of[(self.gluing.partner[e as usize] / 3) as usize];
-                let memo = c;
-                if dead.get(&memo) == Some(&(to, self.shrunk[to as usize])) {
+                let to_len = self.len(to as usize) as u32;
+                let shrunk = self.shrunk[to as usize];
+                if known[ci].holds(to, to_len, shrunk) {
                     continue;
                 }
                 let key = (e, g, size as u32, to);
-                if self.face_fail.contains(&key)
-                    || self.tab_fail.contains(&(key, self.len(to as usize) as u32))
-                {
+                if self.face_fail.contains(&key) {
+                    known[ci] = Known::FaceFail { to };
                     continue;
                 }
-                if branch {
-                    self.branch(g, &mut part);
+                if self.tab_fail.contains(&(key, to_len)) {
+                    known[ci] = Known::TabFail { to, to_len };
+                    continue;
+                }
+                // The part as a range of the fold tree's preorder (`order[lo..hi]`, or all but
+                // it), while the tree is this round's: the checks below do not depend on the
+                // order they visit its faces in, so the part is gathered (in the order
+                // `try_move` takes it) only for the move itself.
+                let span = if !branch {
+                    Some((0, 0, false))
+                } else if moved.is_none() {
+                    let sg = self.slot[(g / 3) as usize] as usize;
+                    Some(if parent[sg] == g {
+                        (tin[sg], tin[sg] + sub[sg], true)
+                    } else {
+                        let k = self.slot[(self.gluing.partner[g as usize] / 3) as usize] as usize;
+                        (tin[k], tin[k] + sub[k], false)
+                    })
                 } else {
-                    part.clear();
-                    part.extend_from_slice(&faces);
-                }
-                if moved.is_some() && (part.len() != size || !part.contains(&(e / 3))) {
-                    continue;
+                    None
+                };
+                let gathered = span.is_none();
+                if gathered {
+                    self.branch(g, &mut part);
+                    if part.len() != size || !part.contains(&(e / 3)) {
+                        continue;
+                    }
                 }
                 // A face already known to overlap the target along `e` blocks every part
                 // holding it.
                 if let Some(b) = &cache[self.local_side(e)]
                     && self.cache_valid(e, b)
                     && b.hits.iter().any(|&h| {
-                        if branch {
-                            part.contains(&h)
-                        } else {
-                            self.island_of[h as usize] as usize == i
+                        if self.island_of[h as usize] as usize != i {
+                            return false;
+                        }
+                        match span {
+                            _ if !branch => true,
+                            Some((lo, hi, inside)) => {
+                                (lo..hi).contains(&tin[self.slot[h as usize] as usize]) == inside
+                            }
+                            None => part.contains(&h),
                         }
                     })
                 {
-                    dead.insert(memo, (to, self.shrunk[to as usize]));
+                    known[ci] = Known::Dead { to, shrunk };
                     continue;
                 }
-                for &f in &part {
-                    if self.blocked(e, f, &mut cache) {
-                        dead.insert(memo, (to, self.shrunk[to as usize]));
-                        continue 'cands;
-                    }
+                let blocked = match span {
+                    _ if !branch => faces.iter().any(|&f| self.blocked(e, f, &mut cache)),
+                    Some((lo, hi, true)) => order[lo..hi]
+                        .iter()
+                        .any(|&k| self.blocked(e, faces[k as usize], &mut cache)),
+                    Some((lo, hi, false)) => order[..lo]
+                        .iter()
+                        .chain(&order[hi..])
+                        .any(|&k| self.blocked(e, faces[k as usize], &mut cache)),
+                    None => part.iter().any(|&f| self.blocked(e, f, &mut cache)),
+                };
+                if blocked {
+                    known[ci] = Known::Dead { to, shrunk };
+                    continue;
                 }
+                if branch && !gathered {
+                    self.branch(g, &mut part);
+                }
+                let before = (stats.refused_faces, stats.refused_tabs);
                 if !branch {
                     if self.try_move(e, None, true, stats) {
                         return true;
                     }
+                } else if self.try_move(e, Some((g, &part)), true, stats) {
+                    moved = Some(size);
                     continue;
                 }
-                if self.try_move(e, Some((g, &part)), true, stats) {
-                    moved = Some(size);
+                // Refused: remembered as `try_move` remembers it (a refusal for overlapping
+                // faces in `face_fail`, for want of tab room in `tab_fail`).
+                if stats.refused_faces > before.0 {
+                    known[ci] = Known::FaceFail { to };
+                } else if stats.refused_tabs > before.1 {
+                    known[ci] = Known::TabFail { to, to_len };
                 }
             }
             if moved.is_none() {
                 return false;
             }
+            last.clear();
+            last.extend(cands.iter().copied().zip(known.iter().copied()));
+        }
+    }
+}
+
+/// Why a dissolve candidate was passed over, while it still holds (each is a reason the
+/// candidate is passed over again: see [`State::dissolve`]).
+#[derive(Clone, Copy, Debug)]
+enum Known {
+    Nothing,
+    /// A face of the part overlaps the target, which has not lost faces since.
+    Dead {
+        to: u32,
+        shrunk: u32,
+    },
+    /// In `face_fail` (for good).
+    FaceFail {
+        to: u32,
+    },
+    /// In `tab_fail` with the target at this size.
+    TabFail {
+        to: u32,
+        to_len: u32,
+    },
+}
+
+impl Known {
+    /// Whether the reason still holds, with the candidate's target `to` now of `to_len` faces
+    /// and shrunk `shrunk` times.
+    fn holds(self, to: u32, to_len: u32, shrunk: u32) -> bool {
+        match self {
+            Known::Nothing => false,
+            Known::Dead { to: t, shrunk: s } => t == to && s == shrunk,
+            Known::FaceFail { to: t } => t == to,
+            Known::TabFail { to: t, to_len: l } => t == to && l == to_len,
         }
     }
 }
@@ -1240,12 +1362,16 @@ struct Blocked {
     to: usize,
     shrunk: u32,
     r: Rigid,
-    /// By face (its index in the dissolving island, [`State::local`]): whether it overlaps,
-    /// and how many faces of `to` it was checked against.
-    state: Vec<(bool, usize)>,
+    /// By face (its index in the dissolving island, [`State::local`]): whether it overlaps
+    /// (bit 0), and how many faces of `to` it was checked against (the bits above; islands
+    /// stay far below 2^31 faces).
+    state: Vec<u32>,
     /// The faces found to overlap, in the order found.
     hits: Vec<u32>,
 }
+
+/// Face grid cells, in mean edge lengths.
+const FACE_CELL: f64 = 1.0;
 
 /// Joins islands of `net` while the net keeps every law (see the module docs). `tabs` are the
 /// placed tabs (one per cut edge in [`TabMode::One`]); returns the new tabs, in the new island
@@ -1266,6 +1392,9 @@ pub fn merge_islands(
         g.iter().sum::<f64>() / g.len().max(1) as f64
     };
     let cell = (1.5 * mean).max(options.tabs.height_mm).max(1e-6);
+    // Faces in cells of their own size: every look-up of the face grids asks only whether
+    // something is there (or the least free angle), which no cell size changes.
+    let face_cell = (FACE_CELL * mean).max(1e-6);
     let mut tab: Vec<Option<([DVec2; 4], f64)>> = vec![None; 3 * n];
     let mut island_tabs: Vec<Vec<u32>> = vec![Vec::new(); net.islands.len()];
     for t in &tabs {
@@ -1274,18 +1403,21 @@ pub fn merge_islands(
     }
     let islands = net.islands.len();
     // The islands move into the state (and back into the net at the end).
+    // (Their grids built in parallel, each the same on any thread.)
+    let tab_ref = &tab;
     let isl: Vec<Option<Isl>> = std::mem::take(&mut net.islands)
-        .into_iter()
-        .zip(island_tabs)
+        .into_par_iter()
+        .zip(island_tabs.into_par_iter())
         .map(|(i, sides)| {
+            let tab = tab_ref;
             let mut pts: Vec<DVec2> = i.corners.iter().flatten().copied().collect();
             for &s in &sides {
                 pts.extend_from_slice(&tab[s as usize].unwrap().0);
             }
             let (lo, hi) = bounds(&pts);
-            let mut face_grid = Grid::with_room(cell, i.faces.len(), lo, hi);
-            for (k, t) in i.corners.iter().enumerate() {
-                let (lo, hi) = bounds(t);
+            let mut face_grid = Grid::with_room(face_cell, i.faces.len(), lo, hi);
+            let boxes: Vec<(DVec2, DVec2)> = i.corners.iter().map(|t| bounds(t)).collect();
+            for (k, &(lo, hi)) in boxes.iter().enumerate() {
                 face_grid.insert(lo, hi, k as u32);
             }
             let mut tab_grid = Grid::with_room(cell, sides.len(), lo, hi);
@@ -1296,6 +1428,7 @@ pub fn merge_islands(
             Some(Isl {
                 faces: i.faces,
                 corners: i.corners,
+                boxes,
                 face_grid,
                 tabs: sides,
                 tab_grid,
