@@ -281,19 +281,43 @@ impl Rect {
 
 /// Whether rectangles `p` and `q` come closer than `clear` (separating axes: their side
 /// directions are all the axes two rectangles need).
+#[cfg(test)]
 fn rects_meet(p: &Rect, q: &Rect, clear: f64) -> bool {
+    rects_meet_and_overlap(p, q, clear).0
+}
+
+/// `(rects_meet(p, q, clear), rects_meet(p, q, 0.0))` from one set of projections.
+fn rects_meet_and_overlap(p: &Rect, q: &Rect, clear: f64) -> (bool, bool) {
     let d = q.c - p.c;
-    [p.u, p.u.perp(), q.u, q.u.perp()]
-        .into_iter()
-        .all(|axis| d.dot(axis).abs() < p.reach(axis) + q.reach(axis) + clear)
+    let mut over = true;
+    for axis in [p.u, p.u.perp(), q.u, q.u.perp()] {
+        let lhs = d.dot(axis).abs();
+        let reach = p.reach(axis) + q.reach(axis);
+        if lhs >= reach + clear {
+            return (false, false);
+        }
+        over &= lhs < reach;
+    }
+    (true, over)
 }
 
 /// Whether the disc (`c`, `r`) comes within `clear` of rectangle `q`.
 fn disc_meets_rect(c: DVec2, r: f64, q: &Rect, clear: f64) -> bool {
+    disc_meets_and_overlaps_rect(c, r, q, clear).0
+}
+
+/// `(disc_meets_rect(c, r, q, clear), disc_meets_rect(c, r, q, 0.0))` from one distance.
+fn disc_meets_and_overlaps_rect(c: DVec2, r: f64, q: &Rect, clear: f64) -> (bool, bool) {
     let d = c - q.c;
     let x = (d.dot(q.u).abs() - q.hu).max(0.0);
     let y = (d.dot(q.u.perp()).abs() - q.hv).max(0.0);
-    x * x + y * y < (r + clear) * (r + clear)
+    let dd = x * x + y * y;
+    (dd < (r + clear) * (r + clear), dd < r * r)
+}
+
+/// Whether bounds `alo`..`ahi` lie farther than `clear` from `lo`..`hi` along x or y.
+fn bounds_apart(alo: DVec2, ahi: DVec2, lo: DVec2, hi: DVec2, clear: f64) -> bool {
+    alo.x > hi.x + clear || alo.y > hi.y + clear || ahi.x + clear < lo.x || ahi.y + clear < lo.y
 }
 
 impl LabelSpace {
@@ -303,87 +327,35 @@ impl LabelSpace {
         self.grid.any(lo - CLEAR_MM, hi + CLEAR_MM, f)
     }
 
-    /// Whether label `id` comes within `clear` of box `q` (bounds `lo`..`hi`).
-    fn meets_box(&self, id: u32, q: &Rect, lo: DVec2, hi: DVec2, clear: f64) -> bool {
+    /// Whether label `id` comes within the clearance of box `q` (bounds `lo`..`hi`), and
+    /// whether it overlaps it (the second only when the first).
+    fn meets_box(&self, id: u32, q: &Rect, lo: DVec2, hi: DVec2) -> (bool, bool) {
         let id = id as usize;
-        if id < DISC {
+        let (alo, ahi, (near, over)) = if id < DISC {
             let (b, blo, bhi) = &self.boxes[id];
-            let apart = blo.x > hi.x + clear
-                || blo.y > hi.y + clear
-                || bhi.x + clear < lo.x
-                || bhi.y + clear < lo.y;
-            !apart && rects_meet(q, b, clear)
+            if bounds_apart(*blo, *bhi, lo, hi, CLEAR_MM) {
+                return (false, false);
+            }
+            (*blo, *bhi, rects_meet_and_overlap(q, b, CLEAR_MM))
         } else {
             let (c, r) = self.discs[id - DISC];
-            let apart = c.x - r > hi.x + clear
-                || c.y - r > hi.y + clear
-                || c.x + r + clear < lo.x
-                || c.y + r + clear < lo.y;
-            !apart && disc_meets_rect(c, r, q, clear)
-        }
-    }
-
-    /// `(meets_box(.., CLEAR_MM), meets_box(.., 0.0))` for label `id` and box `q` (bounds
-    /// `lo`..`hi`) in one pass, with the same arithmetic (the second is false when the first
-    /// is).
-    fn meets_box_both(&self, id: u32, q: &Rect, lo: DVec2, hi: DVec2) -> (bool, bool) {
-        let clear = CLEAR_MM;
-        let id = id as usize;
-        if id < DISC {
-            let (b, blo, bhi) = &self.boxes[id];
-            let apart = blo.x > hi.x + clear
-                || blo.y > hi.y + clear
-                || bhi.x + clear < lo.x
-                || bhi.y + clear < lo.y;
-            if apart {
+            if bounds_apart(c - r, c + r, lo, hi, CLEAR_MM) {
                 return (false, false);
             }
-            let d = b.c - q.c;
-            let mut over = true;
-            for axis in [q.u, q.u.perp(), b.u, b.u.perp()] {
-                let lhs = d.dot(axis).abs();
-                let reach = q.reach(axis) + b.reach(axis);
-                let near = lhs < reach + clear;
-                if !near {
-                    return (false, false);
-                }
-                over &= lhs < reach + 0.0;
-            }
-            let apart = blo.x > hi.x + 0.0
-                || blo.y > hi.y + 0.0
-                || bhi.x + 0.0 < lo.x
-                || bhi.y + 0.0 < lo.y;
-            (true, over && !apart)
-        } else {
-            let (c, r) = self.discs[id - DISC];
-            let apart = c.x - r > hi.x + clear
-                || c.y - r > hi.y + clear
-                || c.x + r + clear < lo.x
-                || c.y + r + clear < lo.y;
-            if apart {
-                return (false, false);
-            }
-            let d = c - q.c;
-            let x = (d.dot(q.u).abs() - q.hu).max(0.0);
-            let y = (d.dot(q.u.perp()).abs() - q.hv).max(0.0);
-            let dd = x * x + y * y;
-            let near = dd < (r + clear) * (r + clear);
-            if !near {
-                return (false, false);
-            }
-            let apart = c.x - r > hi.x + 0.0
-                || c.y - r > hi.y + 0.0
-                || c.x + r + 0.0 < lo.x
-                || c.y + r + 0.0 < lo.y;
-            (true, !apart && dd < (r + 0.0) * (r + 0.0))
-        }
+            (
+                c - r,
+                c + r,
+                disc_meets_and_overlaps_rect(c, r, q, CLEAR_MM),
+            )
+        };
+        (near, near && over && !bounds_apart(alo, ahi, lo, hi, 0.0))
     }
 
     /// Whether a text box `q` would keep clear of every label here.
     pub fn box_is_free(&self, q: &[DVec2; 4]) -> bool {
         let (lo, hi) = bounds(q);
         let q = &Rect::of(q);
-        !self.any_near(lo, hi, |id| self.meets_box(id, q, lo, hi, CLEAR_MM))
+        !self.any_near(lo, hi, |id| self.meets_box(id, q, lo, hi).0)
     }
 
     /// How crowded a text box `q` would be: the labels here it would overlap, times 2^16, plus
@@ -394,7 +366,7 @@ impl LabelSpace {
         let q = &Rect::of(q);
         let mut sum = 0;
         self.any_near(lo, hi, |id| {
-            let (near, over) = self.meets_box_both(id, q, lo, hi);
+            let (near, over) = self.meets_box(id, q, lo, hi);
             if near {
                 sum += if over { 1 << 16 } else { 1 };
             }
