@@ -16,7 +16,7 @@ use saliency::depth::render_views;
 use saliency::infer::{Centre, evaluate, grids, unique_centres};
 use saliency::matmul;
 use saliency::network::{DEFAULT_SIZES, Network};
-use saliency::patches::{Grid, Sampler};
+use saliency::patches::{Grid, Sampler, UpAxis};
 use saliency::synthetic::{bumpy_sphere, comparisons, handle_box};
 use saliency::train::{PatchPool, build_pool, train};
 use saliency::views::{Frame, viewpoints};
@@ -67,7 +67,7 @@ fn prepared() -> &'static Prepared {
         let all: Vec<u32> = (0..m.positions.len() as u32).collect();
         let vv = vertex_views(m, &views, &all, &md.views);
         let (centres, _) = unique_centres(&views, &vv);
-        let sampler = Sampler::new(&md.patch, frame.depth_unit_mm);
+        let sampler = Sampler::new(&md.patch, frame.depth_unit_mm, UpAxis::of(m, glam::Vec3::Z));
         Prepared {
             grids: grids(&sampler, &views),
             centres,

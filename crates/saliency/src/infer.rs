@@ -22,7 +22,7 @@ use crate::blend::{BlendOptions, blend_one_ring};
 use crate::depth::{DepthView, render_views};
 use crate::model::Model;
 use crate::network::{Network, Workspace, forward};
-use crate::patches::{Grid, Sampler};
+use crate::patches::{Grid, Sampler, UpAxis};
 use crate::rank::{Mapping, map_to_unit};
 use crate::views::{Frame, Viewpoint, viewpoints};
 use crate::visibility::{VertexViews, vertex_views};
@@ -91,13 +91,17 @@ pub fn vertex_saliency(
     model.check()?;
     let net = model.network();
     let frame = Frame::new(mesh, &model.views)?;
-    let (_, turn) = crate::views::up_rotation(mesh, &model.views, options.up);
+    let (up, turn) = crate::views::up_rotation(mesh, &model.views, options.up);
     let vp = viewpoints(&model.views.directions, turn);
     let views = render_views(mesh, &frame, &vp);
     let all: Vec<u32> = (0..mesh.positions.len() as u32).collect();
     let vv = vertex_views(mesh, &views, &all, &model.views);
     let (centres, sample_patch) = unique_centres(&views, &vv);
-    let sampler = Sampler::new(&model.patch, frame.depth_unit_mm);
+    let sampler = Sampler::new(
+        &model.patch,
+        frame.depth_unit_mm,
+        UpAxis::of(mesh, up.vector()),
+    );
     let grids = grids(&sampler, &views);
     let outputs = evaluate(&net, &grids, &centres, &sampler, progress);
     let n = mesh.positions.len();
@@ -279,7 +283,7 @@ pub fn view_images(
     model.check()?;
     let net = model.network();
     let frame = Frame::new(mesh, &model.views)?;
-    let (_, turn) = crate::views::up_rotation(mesh, &model.views, up);
+    let (up, turn) = crate::views::up_rotation(mesh, &model.views, up);
     let vp = viewpoints(&model.views.directions, turn);
     let views = render_views(mesh, &frame, &vp);
     let mut centres = Vec::new();
@@ -299,7 +303,11 @@ pub fn view_images(
             }
         }
     }
-    let sampler = Sampler::new(&model.patch, frame.depth_unit_mm);
+    let sampler = Sampler::new(
+        &model.patch,
+        frame.depth_unit_mm,
+        UpAxis::of(mesh, up.vector()),
+    );
     let outputs = evaluate(&net, &grids(&sampler, &views), &centres, &sampler, progress);
     let mut images: Vec<ViewImage> = views
         .iter()
@@ -363,7 +371,11 @@ mod tests {
         );
         let all: Vec<u32> = (0..t.mesh.positions.len() as u32).collect();
         let vv = vertex_views(&t.mesh, &views, &all, &m.views);
-        let sampler = Sampler::new(&m.patch, frame.depth_unit_mm);
+        let sampler = Sampler::new(
+            &m.patch,
+            frame.depth_unit_mm,
+            UpAxis::of(&t.mesh, glam::Vec3::Z),
+        );
         let mut ws = Workspace::new();
         let mut x = vec![0.0f32; 225];
         let mut checked = 0;

@@ -18,6 +18,7 @@
 
 use crate::SaliencyError;
 use crate::depth::DepthView;
+use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
 /// Patch geometry and depth normalisation.
@@ -40,6 +41,14 @@ pub struct PatchOptions {
     pub context_window_px: u32,
     #[serde(default)]
     pub context_stride_px: u32,
+    /// A third patch between the main one and the context, written between them (not in the
+    /// paper): window and stride in pixels, 0 for none (the default). With `150` and `10` a
+    /// 15 x 15 patch over half the image shows a part with what it joins (a teapot's spout
+    /// leaving the body, a loop of handle closing on it), at twice the main patch's spacing.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub mid_window_px: u32,
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub mid_stride_px: u32,
     /// The main patch's relative depths are multiplied by this before the clamp (default 1;
     /// not in the paper): the fine relief of buttons and keys is a few thousandths of the depth
     /// unit, which a gain of 4 (the depth unit scaled to the 75-pixel window) makes visible.
@@ -54,10 +63,31 @@ pub struct PatchOptions {
     /// (default false).
     #[serde(default)]
     pub position_inputs: bool,
+    /// Two more inputs after those (not in the paper): how high the patch centre's surface
+    /// point lies above the bounding-box centre along the mesh's up, in half extents of the mesh
+    /// along up (-1 at its bottom, 1 at its top), and how far it lies from the vertical line
+    /// through that centre, in depth units. Unlike the position inputs
+    /// these do not depend on the view, so a point on a phone's top face (its screen) and one on
+    /// its bottom face (its back), which give the same flat patch from above and from below,
+    /// differ, as do the top of a statue's head and its base. Meaningful where up is known (the
+    /// auto-up pose, or an `--up` given at inference); turns about up, which the training
+    /// augmentation draws, leave them unchanged (default false).
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub up_inputs: bool,
 }
 
 fn one() -> f32 {
     1.0
+}
+
+// Settings added after the first model files leave them out when off, so those files (and the
+// profiles trained without them) keep their bytes.
+fn is_zero(x: &u32) -> bool {
+    *x == 0
+}
+
+fn is_false(x: &bool) -> bool {
+    !*x
 }
 
 impl Default for PatchOptions {
@@ -68,8 +98,11 @@ impl Default for PatchOptions {
             background: 2.0,
             context_window_px: 0,
             context_stride_px: 0,
+            mid_window_px: 0,
+            mid_stride_px: 0,
             depth_gain: 1.0,
             position_inputs: false,
+            up_inputs: false,
         }
     }
 }
@@ -83,20 +116,28 @@ impl PatchOptions {
     /// Values in a patch (the network's input size), the context's included.
     pub fn inputs(&self) -> usize {
         self.side() * self.side()
+            + self.mid().map_or(0, |c| c.side() * c.side())
             + self.context().map_or(0, |c| c.side() * c.side())
             + POSITION_INPUTS * usize::from(self.position_inputs)
+            + UP_INPUTS * usize::from(self.up_inputs)
     }
 
     /// The context level as plain patch options, if there is one.
     pub fn context(&self) -> Option<PatchOptions> {
-        (self.context_window_px > 0).then_some(PatchOptions {
-            window_px: self.context_window_px,
-            stride_px: self.context_stride_px,
+        self.level(self.context_window_px, self.context_stride_px)
+    }
+
+    /// The mid level as plain patch options, if there is one.
+    pub fn mid(&self) -> Option<PatchOptions> {
+        self.level(self.mid_window_px, self.mid_stride_px)
+    }
+
+    fn level(&self, window_px: u32, stride_px: u32) -> Option<PatchOptions> {
+        (window_px > 0).then_some(PatchOptions {
+            window_px,
+            stride_px,
             background: self.background,
-            context_window_px: 0,
-            context_stride_px: 0,
-            depth_gain: 1.0,
-            position_inputs: false,
+            ..PatchOptions::default()
         })
     }
 
@@ -134,13 +175,15 @@ impl PatchOptions {
                 self.depth_gain
             ));
         }
-        if let Some(c) = self.context()
-            && (c.stride_px == 0 || c.stride_px > c.window_px || c.window_px > 4096)
-        {
-            return bad(format!(
-                "context window {} px with stride {} px: the stride must be between 1 and the window, the window at most 4096 px",
-                c.window_px, c.stride_px
-            ));
+        for (name, level) in [("mid", self.mid()), ("context", self.context())] {
+            if let Some(c) = level
+                && (c.stride_px == 0 || c.stride_px > c.window_px || c.window_px > 4096)
+            {
+                return bad(format!(
+                    "{name} window {} px with stride {} px: the stride must be between 1 and the window, the window at most 4096 px",
+                    c.window_px, c.stride_px
+                ));
+            }
         }
         Ok(())
     }
@@ -279,14 +322,49 @@ impl Level {
 /// Values [`PatchOptions::position_inputs`] adds.
 pub const POSITION_INPUTS: usize = 3;
 
-/// Extracts patches with fixed settings: the main level and, when set, the context level
-/// (see [`PatchOptions::context_window_px`]), written one after the other.
+/// Values [`PatchOptions::up_inputs`] adds.
+pub const UP_INPUTS: usize = 2;
+
+/// Extracts patches with fixed settings: the main level and, when set, the mid and context
+/// levels (see [`PatchOptions::mid_window_px`] and [`PatchOptions::context_window_px`]), then
+/// the position and up inputs, written one after the other.
 #[derive(Clone, Debug)]
 pub struct Sampler {
     main: Level,
-    context: Option<Level>,
+    /// The mid and the context level, those that are set, in this order.
+    coarse: Vec<Level>,
     /// `1 / depth unit` when the position inputs are on.
     position: Option<f32>,
+    /// The mesh's up axis, `1 / its half extent` and `1 / depth unit` when the up inputs are
+    /// on.
+    up: Option<(Vec3, f32, f32)>,
+}
+
+/// The mesh's up for [`PatchOptions::up_inputs`]: its direction (mesh coordinates) and the
+/// mesh's half extent along it (mm; the views look at the bounding-box centre, so heights
+/// measured from it run from minus to plus this).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct UpAxis {
+    pub direction: Vec3,
+    pub half_extent_mm: f32,
+}
+
+impl UpAxis {
+    /// The up axis `direction` of `mesh`.
+    pub fn of(mesh: &mesh::Mesh, direction: Vec3) -> UpAxis {
+        let d = direction.normalize_or(Vec3::Z);
+        let (lo, hi) = mesh
+            .positions
+            .iter()
+            .map(|p| p.dot(d))
+            .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), h| {
+                (lo.min(h), hi.max(h))
+            });
+        UpAxis {
+            direction: d,
+            half_extent_mm: if hi > lo { 0.5 * (hi - lo) } else { 0.0 },
+        }
+    }
 }
 
 /// One view's depth image, rearranged for fast patch extraction, per level.
@@ -295,23 +373,37 @@ pub struct Grid {
     /// Half the image width and height, pixels.
     half: (f32, f32),
     main: LevelGrid,
-    context: Option<LevelGrid>,
+    coarse: Vec<LevelGrid>,
+    /// For the up inputs: millimetres per pixel, and the up's components along the camera's
+    /// right, screen up and towards-the-viewer axes.
+    up: [f32; 4],
 }
 
 impl Sampler {
-    /// A sampler for patches in `depth_unit_mm` units.
-    pub fn new(options: &PatchOptions, depth_unit_mm: f32) -> Sampler {
+    /// A sampler for patches in `depth_unit_mm` units of a mesh whose up is `up` (only the up
+    /// inputs read it).
+    pub fn new(options: &PatchOptions, depth_unit_mm: f32, up: UpAxis) -> Sampler {
         Sampler {
             main: Level::new(options, depth_unit_mm / options.depth_gain),
-            context: options.context().map(|c| Level::new(&c, depth_unit_mm)),
+            coarse: [options.mid(), options.context()]
+                .into_iter()
+                .flatten()
+                .map(|c| Level::new(&c, depth_unit_mm))
+                .collect(),
             position: options.position_inputs.then_some(1.0 / depth_unit_mm),
+            up: options.up_inputs.then_some((
+                up.direction,
+                1.0 / up.half_extent_mm.max(1e-3 * depth_unit_mm),
+                1.0 / depth_unit_mm,
+            )),
         }
     }
 
     pub fn inputs(&self) -> usize {
         self.main.inputs()
-            + self.context.as_ref().map_or(0, Level::inputs)
+            + self.coarse.iter().map(Level::inputs).sum::<usize>()
             + POSITION_INPUTS * usize::from(self.position.is_some())
+            + UP_INPUTS * usize::from(self.up.is_some())
     }
 
     /// The reference depth of a patch centred at pixel (x, y): the depth shown there, or
@@ -328,7 +420,8 @@ impl Sampler {
         Grid {
             half: half_size(view),
             main: self.main.grid(view),
-            context: self.context.as_ref().map(|c| c.grid(view)),
+            coarse: self.coarse.iter().map(|c| c.grid(view)).collect(),
+            up: up_coefficients(view, self.up.map_or(Vec3::Z, |u| u.0)),
         }
     }
 
@@ -337,7 +430,7 @@ impl Sampler {
     pub fn extract(&self, grid: &Grid, x: u32, y: u32, z_ref: f32, out: &mut [f32]) {
         let mut n = self.main.inputs();
         self.main.extract(&grid.main, x, y, z_ref, &mut out[..n]);
-        if let (Some(c), Some(g)) = (&self.context, &grid.context) {
+        for (c, g) in self.coarse.iter().zip(&grid.coarse) {
             c.extract(g, x, y, z_ref, &mut out[n..n + c.inputs()]);
             n += c.inputs();
         }
@@ -350,6 +443,11 @@ impl Sampler {
                 inv,
                 &mut out[n..n + POSITION_INPUTS],
             );
+            n += POSITION_INPUTS;
+        }
+        if let Some((_, inv_h, inv)) = self.up {
+            let out = &mut out[n..n + UP_INPUTS];
+            up_position(grid.half, grid.up, x, y, z_ref, (inv_h, inv), out);
         }
     }
 
@@ -358,15 +456,65 @@ impl Sampler {
     pub fn extract_direct(&self, view: &DepthView, x: u32, y: u32, z_ref: f32, out: &mut [f32]) {
         let mut n = self.main.inputs();
         self.main.extract_direct(view, x, y, z_ref, &mut out[..n]);
-        if let Some(c) = &self.context {
+        for c in &self.coarse {
             c.extract_direct(view, x, y, z_ref, &mut out[n..n + c.inputs()]);
             n += c.inputs();
         }
+        let half = half_size(view);
         if let Some(inv) = self.position {
-            let half = half_size(view);
             position(half, x, y, z_ref, inv, &mut out[n..n + POSITION_INPUTS]);
+            n += POSITION_INPUTS;
+        }
+        if let Some((up, inv_h, inv)) = self.up {
+            let c = up_coefficients(view, up);
+            up_position(
+                half,
+                c,
+                x,
+                y,
+                z_ref,
+                (inv_h, inv),
+                &mut out[n..n + UP_INPUTS],
+            );
         }
     }
+}
+
+/// What [`up_position`] needs of a view: millimetres per pixel and `up`'s components along the
+/// camera's right, screen-up and eye axes.
+fn up_coefficients(view: &DepthView, up: Vec3) -> [f32; 4] {
+    let c = &view.camera;
+    [
+        c.mm_per_pixel(),
+        c.right.dot(up),
+        c.up.dot(up),
+        c.eye_dir.dot(up),
+    ]
+}
+
+/// The up inputs of a patch centred at pixel (x, y) at depth `z_ref`: the surface point there
+/// is `right * dx + screen_up * dy - eye * z_ref` from the bounding-box centre (the camera's
+/// target), with `dx`, `dy` its pixel offsets in mm; its height is that along up, in half
+/// extents (so -1 at the bottom and 1 at the top, however flat the object: a phone's screen and
+/// back differ by 2, not by its thickness over its radius), and its distance from the vertical
+/// axis what is left (the camera axes are orthonormal), in depth units. `inv` holds
+/// `1 / half extent` and `1 / depth unit`.
+#[inline]
+fn up_position(
+    half: (f32, f32),
+    c: [f32; 4],
+    x: u32,
+    y: u32,
+    z_ref: f32,
+    inv: (f32, f32),
+    out: &mut [f32],
+) {
+    let dx = (x as f32 + 0.5 - half.0) * c[0];
+    let dy = (half.1 - (y as f32 + 0.5)) * c[0];
+    let height = dx * c[1] + dy * c[2] - z_ref * c[3];
+    let dist2 = dx * dx + dy * dy + z_ref * z_ref;
+    out[0] = (height * inv.0).clamp(-2.0, 2.0);
+    out[1] = (dist2 - height * height).max(0.0).sqrt() * inv.1;
 }
 
 /// Half a view's image width and height, pixels.
@@ -390,7 +538,7 @@ mod tests {
     use crate::depth::render_views;
     use crate::synthetic::cube;
     use crate::views::{Frame, ViewOptions, viewpoints};
-    use glam::Quat;
+    use glam::{Quat, Vec3};
 
     #[test]
     fn default_geometry_is_15_by_15_centred() {
@@ -422,7 +570,7 @@ mod tests {
         let frame = Frame::new(&m, &o).unwrap();
         let views = render_views(&m, &frame, &viewpoints(&o.directions, Quat::IDENTITY));
         let p = PatchOptions::default();
-        let s = Sampler::new(&p, frame.depth_unit_mm);
+        let s = Sampler::new(&p, frame.depth_unit_mm, UpAxis::of(&m, Vec3::Z));
         let v = &views[4];
         let mut out = vec![0.0; 225];
         let zr = Sampler::center_depth(v, 150, 150, 0.0);
@@ -484,6 +632,17 @@ mod tests {
                 position_inputs: true,
                 ..PatchOptions::default()
             },
+            // Every level and both kinds of inputs after them.
+            PatchOptions {
+                mid_window_px: 30,
+                mid_stride_px: 3,
+                context_window_px: 64,
+                context_stride_px: 4,
+                depth_gain: 4.0,
+                position_inputs: true,
+                up_inputs: true,
+                ..PatchOptions::default()
+            },
         ] {
             let o = ViewOptions {
                 image_px: 64,
@@ -491,7 +650,7 @@ mod tests {
             };
             let frame = Frame::new(&m, &o).unwrap();
             let views = render_views(&m, &frame, &viewpoints(&o.directions, Quat::IDENTITY));
-            let s = Sampler::new(&p, frame.depth_unit_mm);
+            let s = Sampler::new(&p, frame.depth_unit_mm, UpAxis::of(&m, Vec3::Z));
             let n = s.inputs();
             let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
             for v in views.iter().take(3) {
@@ -519,7 +678,7 @@ mod tests {
             ..PatchOptions::default()
         };
         assert_eq!(p.inputs(), 225 + POSITION_INPUTS);
-        let s = Sampler::new(&p, frame.depth_unit_mm);
+        let s = Sampler::new(&p, frame.depth_unit_mm, UpAxis::of(&m, Vec3::Z));
         let v = &views[4];
         let g = s.grid(v);
         let mut out = vec![0.0; s.inputs()];
@@ -539,7 +698,11 @@ mod tests {
         assert!((r[0] - 50.5 / 150.0).abs() < 1e-5 && (r[1] + 49.5 / 150.0).abs() < 1e-5);
         assert!((r[2] - c[2]).abs() < 1e-4);
         // The patch values before them are the plain patch's.
-        let plain = Sampler::new(&PatchOptions::default(), frame.depth_unit_mm);
+        let plain = Sampler::new(
+            &PatchOptions::default(),
+            frame.depth_unit_mm,
+            UpAxis::of(&m, Vec3::Z),
+        );
         let mut q = vec![0.0; 225];
         plain.extract(
             &plain.grid(v),
@@ -552,19 +715,93 @@ mod tests {
     }
 
     #[test]
+    fn up_inputs_give_each_surface_point_its_height_and_axis_distance_from_every_view() {
+        // A mesh with a handle, seen from the standard views and from views turned about up
+        // (what training draws): wherever a vertex is seen, the up inputs of the pixel it falls
+        // in are its own height in half extents and its distance from the vertical axis in
+        // depth units, up to the pixel's size.
+        let m = crate::synthetic::handle_box(3, false).mesh;
+        let o = ViewOptions::default();
+        let frame = Frame::new(&m, &o).unwrap();
+        let up = UpAxis::of(&m, Vec3::Z);
+        let b = mesh::bounding_box(&m.positions);
+        assert!((up.half_extent_mm - 0.5 * (b.max.z - b.min.z)).abs() < 1e-4);
+        let p = PatchOptions {
+            mid_window_px: 150,
+            mid_stride_px: 10,
+            up_inputs: true,
+            ..PatchOptions::default()
+        };
+        assert_eq!(p.inputs(), 225 + 225 + UP_INPUTS);
+        let s = Sampler::new(&p, frame.depth_unit_mm, up);
+        let n = s.inputs();
+        let mut out = vec![0.0; n];
+        let mut checked = 0;
+        for turn in [0.0f32, 1.1, 4.0] {
+            let vp = viewpoints(&o.directions, Quat::from_rotation_z(turn));
+            let views = render_views(&m, &frame, &vp);
+            for v in &views {
+                let g = s.grid(v);
+                let tol_mm = 2.0 * v.mm_per_pixel();
+                for (i, q) in v.screen.iter().enumerate().step_by(5) {
+                    let (x, y) = (q.x.floor() as u32, q.y.floor() as u32);
+                    let zb = &v.zbuffer;
+                    if x >= zb.width || y >= zb.height {
+                        continue;
+                    }
+                    let shown = zb.depth[zb.index(x, y)];
+                    // Visible: the surface shown at its pixel is the vertex's own.
+                    if !(shown.is_finite() && (shown - q.z).abs() < 0.2 * tol_mm) {
+                        continue;
+                    }
+                    s.extract(&g, x, y, shown, &mut out);
+                    let d = m.positions[i] - frame.center;
+                    let height = d.z / up.half_extent_mm;
+                    let axis = (d.x * d.x + d.y * d.y).sqrt() / frame.depth_unit_mm;
+                    assert!(
+                        (out[n - 2] - height).abs() < tol_mm / up.half_extent_mm,
+                        "vertex {i}: height {} against {height}",
+                        out[n - 2]
+                    );
+                    assert!(
+                        (out[n - 1] - axis).abs() < tol_mm / frame.depth_unit_mm,
+                        "vertex {i}: axis distance {} against {axis}",
+                        out[n - 1]
+                    );
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked > 1000, "{checked}");
+        // The patches before them are the main and mid levels'.
+        let plain = Sampler::new(&PatchOptions::default(), frame.depth_unit_mm, up);
+        let views = render_views(&m, &frame, &viewpoints(&o.directions, Quat::IDENTITY));
+        let mut q = vec![0.0; 225];
+        let zr = Sampler::center_depth(&views[0], 150, 150, 0.0);
+        plain.extract_direct(&views[0], 150, 150, zr, &mut q);
+        s.extract_direct(&views[0], 150, 150, zr, &mut out);
+        assert_eq!(&out[..225], &q[..]);
+    }
+
+    #[test]
     fn a_depth_gain_scales_the_main_patch_before_the_clamp() {
         let m = crate::synthetic::handle_box(2, true).mesh;
         let o = ViewOptions::default();
         let frame = Frame::new(&m, &o).unwrap();
         let views = render_views(&m, &frame, &viewpoints(&o.directions, Quat::IDENTITY));
         let v = &views[6];
-        let one = Sampler::new(&PatchOptions::default(), frame.depth_unit_mm);
+        let one = Sampler::new(
+            &PatchOptions::default(),
+            frame.depth_unit_mm,
+            UpAxis::of(&m, Vec3::Z),
+        );
         let four = Sampler::new(
             &PatchOptions {
                 depth_gain: 4.0,
                 ..PatchOptions::default()
             },
             frame.depth_unit_mm,
+            UpAxis::of(&m, Vec3::Z),
         );
         let zr = Sampler::center_depth(v, 150, 150, 0.0);
         let (mut a, mut b) = (vec![0.0; 225], vec![0.0; 225]);

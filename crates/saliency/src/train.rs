@@ -19,7 +19,7 @@ use crate::SaliencyError;
 use crate::depth::render_views;
 use crate::loss::{LossOptions, PairStats, add_regulariser_gradient, batch_gradient, count};
 use crate::network::{DEFAULT_SIZES, Network, Workspace};
-use crate::patches::{PatchOptions, Sampler};
+use crate::patches::{PatchOptions, Sampler, UpAxis};
 use crate::synthetic::random_rotation;
 use crate::views::{Frame, ViewOptions, viewpoints};
 use crate::visibility::vertex_views;
@@ -310,15 +310,19 @@ fn mesh_patches(
         return Ok((Vec::new(), Vec::new(), 0));
     }
     let frame = Frame::new(mesh, &options.views)?;
-    let sampler = Sampler::new(&options.patch, frame.depth_unit_mm);
+    // The standard view set sees the mesh with its up as screen up; each augmented set turns
+    // it about up by a random angle (AutoUp), or at random altogether (AsIs, where there is no
+    // up to keep).
+    let (up, base) = crate::views::up_rotation(mesh, &options.views, None);
+    let sampler = Sampler::new(
+        &options.patch,
+        frame.depth_unit_mm,
+        UpAxis::of(mesh, up.vector()),
+    );
     let inputs = sampler.inputs();
     let mut rng = ChaCha8Rng::seed_from_u64(
         options.seed ^ 0x005E_ED0F_F1E5 ^ mesh_index.wrapping_mul(0x9E37_79B9_7F4A_7C15),
     );
-    // The standard view set sees the mesh with its up as screen up; each augmented set turns
-    // it about up by a random angle (AutoUp), or at random altogether (AsIs, where there is no
-    // up to keep).
-    let (_, base) = crate::views::up_rotation(mesh, &options.views, None);
     let mut rotations = vec![base];
     for _ in 0..options.rotations {
         rotations.push(match options.views.pose {

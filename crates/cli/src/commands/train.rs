@@ -105,12 +105,22 @@ pub struct TrainSettings {
     /// The context patch's subsampling stride in pixels.
     #[arg(long, default_value_t = 20, value_name = "PX")]
     pub context_stride_px: u32,
+    /// A third patch between the main one and the context (0 = none): its window in pixels.
+    #[arg(long, default_value_t = 0, value_name = "PX")]
+    pub mid_window_px: u32,
+    /// The mid patch's subsampling stride in pixels.
+    #[arg(long, default_value_t = 10, value_name = "PX")]
+    pub mid_stride_px: u32,
     /// Multiplies the main patch's relative depths before the clamp (1 = the paper's scale).
     #[arg(long, default_value_t = 1.0, value_name = "G")]
     pub depth_gain: f32,
     /// Three more inputs: where the patch centre lies in its view (across, down, depth).
     #[arg(long)]
     pub position_inputs: bool,
+    /// Two more inputs: the patch centre's height along the mesh's up and its distance from the
+    /// vertical axis, the same from every view (needs `--pose auto-up`).
+    #[arg(long)]
+    pub up_inputs: bool,
     /// Hidden layer sizes, comma-separated (the input is the patch size, the output 1).
     #[arg(long, default_value = "100,100,50,20", value_name = "N,N,..")]
     pub hidden: String,
@@ -175,8 +185,15 @@ impl TrainSettings {
             } else {
                 0
             },
+            mid_window_px: a.mid_window_px,
+            mid_stride_px: if a.mid_window_px > 0 {
+                a.mid_stride_px
+            } else {
+                0
+            },
             depth_gain: a.depth_gain,
             position_inputs: a.position_inputs,
+            up_inputs: a.up_inputs,
             ..PatchOptions::default()
         };
         let mut sizes = vec![patch.inputs()];
