@@ -942,10 +942,17 @@ impl State<'_> {
         }
     }
 
-    /// Whether face `f` (of the island of side `e`) overlaps the island of `e`'s partner when
-    /// moved onto it along `e`. Answers are kept in `cache` while that island only grows (a
-    /// blocked face stays blocked; a clear one is checked again against the new faces).
-    fn blocked(&mut self, e: u32, f: u32, cache: &mut [Option<Blocked>]) -> bool {
+    /// Whether any of `faces` (of the island of side `e`, in this order, stopping at the first)
+    /// overlaps the island of `e`'s partner when moved onto it along `e`. Answers are kept in
+    /// `cache` while that island only grows (a blocked face stays blocked; a clear one is
+    /// checked again against the new faces only). What does not depend on the face (the target,
+    /// the motion, the entry's validity) is found once per call.
+    fn blocked(
+        &self,
+        e: u32,
+        faces: impl IntoIterator<Item = u32>,
+        cache: &mut [Option<Blocked>],
+    ) -> bool {
         let pe = self.gluing.partner[e as usize];
         let from = self.island_of[(e / 3) as usize] as usize;
         let to = self.island_of[(pe / 3) as usize] as usize;
@@ -955,47 +962,68 @@ impl State<'_> {
         if stale {
             let (p0, p1) = self.side_of(pe);
             let (q0, q1) = self.side_of(e);
-            cache[ke] = Some(Blocked {
-                to,
-                shrunk: self.shrunk[to],
-                r: join_motion(p0, p1, q0, q1),
-                state: vec![0; cache.len() / 3],
-                hits: Vec::new(),
-            });
+            let r = join_motion(p0, p1, q0, q1);
+            let n = cache.len() / 3;
+            // An entry made stale keeps its buffers.
+            match &mut cache[ke] {
+                Some(b) => {
+                    b.to = to;
+                    b.shrunk = self.shrunk[to];
+                    b.r = r;
+                    b.state.clear();
+                    b.state.resize(n, 0);
+                    b.hits.clear();
+                }
+                slot => {
+                    *slot = Some(Blocked {
+                        to,
+                        shrunk: self.shrunk[to],
+                        r,
+                        state: vec![0; n],
+                        hits: Vec::new(),
+                    })
+                }
+            }
         }
-        let lf = self.local[f as usize] as usize;
         let b = cache[ke].as_mut().unwrap();
-        let (blocked, checked) = (b.state[lf] & 1 == 1, (b.state[lf] >> 1) as usize);
-        if blocked || checked == to_len {
-            return blocked;
-        }
         let eps = self.o.eps_mm;
         let w = self.isl[from].as_ref().unwrap();
         let wt = self.isl[to].as_ref().unwrap();
-        let t = moved(&b.r, &w.corners[self.slot[f as usize] as usize]);
-        let (lo, hi) = bounds(&t);
-        let hit = if !boxes_overlap(lo, hi, wt.lo, wt.hi, eps) {
-            // Past the target's box (which holds every face box): no face box passes below.
-            false
-        } else if checked == 0 {
-            wt.face_grid.any(lo, hi, |c| {
-                let (ulo, uhi) = wt.boxes[c as usize];
-                boxes_overlap(lo, hi, ulo, uhi, eps)
-                    && convex_overlap(&t, &wt.corners[c as usize], eps)
-            })
-        } else {
-            wt.corners[checked..]
-                .iter()
-                .zip(&wt.boxes[checked..])
-                .any(|(u, &(ulo, uhi))| {
-                    boxes_overlap(lo, hi, ulo, uhi, eps) && convex_overlap(&t, u, eps)
+        for f in faces {
+            let lf = self.local[f as usize] as usize;
+            let (blocked, checked) = (b.state[lf] & 1 == 1, (b.state[lf] >> 1) as usize);
+            if blocked {
+                return true;
+            }
+            if checked == to_len {
+                continue;
+            }
+            let t = moved(&b.r, &w.corners[self.slot[f as usize] as usize]);
+            let (lo, hi) = bounds(&t);
+            let hit = if !boxes_overlap(lo, hi, wt.lo, wt.hi, eps) {
+                // Past the target's box (which holds every face box): no face box passes below.
+                false
+            } else if checked == 0 {
+                wt.face_grid.any(lo, hi, |c| {
+                    let (ulo, uhi) = wt.boxes[c as usize];
+                    boxes_overlap(lo, hi, ulo, uhi, eps)
+                        && convex_overlap(&t, &wt.corners[c as usize], eps)
                 })
-        };
-        b.state[lf] = ((to_len as u32) << 1) | hit as u32;
-        if hit {
-            b.hits.push(f);
+            } else {
+                wt.corners[checked..]
+                    .iter()
+                    .zip(&wt.boxes[checked..])
+                    .any(|(u, &(ulo, uhi))| {
+                        boxes_overlap(lo, hi, ulo, uhi, eps) && convex_overlap(&t, u, eps)
+                    })
+            };
+            b.state[lf] = ((to_len as u32) << 1) | hit as u32;
+            if hit {
+                b.hits.push(f);
+                return true;
+            }
         }
-        hit
+        false
     }
 
     /// Whether what `b` knows about moving faces along `e` still holds: the target is the same
@@ -1235,15 +1263,21 @@ impl State<'_> {
                     continue;
                 }
                 let blocked = match span {
-                    _ if !branch => faces.iter().any(|&f| self.blocked(e, f, &mut cache)),
-                    Some((lo, hi, true)) => order[lo..hi]
-                        .iter()
-                        .any(|&k| self.blocked(e, faces[k as usize], &mut cache)),
-                    Some((lo, hi, false)) => order[..lo]
-                        .iter()
-                        .chain(&order[hi..])
-                        .any(|&k| self.blocked(e, faces[k as usize], &mut cache)),
-                    None => part.iter().any(|&f| self.blocked(e, f, &mut cache)),
+                    _ if !branch => self.blocked(e, faces.iter().copied(), &mut cache),
+                    Some((lo, hi, true)) => self.blocked(
+                        e,
+                        order[lo..hi].iter().map(|&k| faces[k as usize]),
+                        &mut cache,
+                    ),
+                    Some((lo, hi, false)) => self.blocked(
+                        e,
+                        order[..lo]
+                            .iter()
+                            .chain(&order[hi..])
+                            .map(|&k| faces[k as usize]),
+                        &mut cache,
+                    ),
+                    None => self.blocked(e, part.iter().copied(), &mut cache),
                 };
                 if blocked {
                     known[ci] = Known::Dead { to, shrunk };
