@@ -642,26 +642,28 @@ impl State<'_> {
             let mut skip = removed.clone();
             skip.extend_from_slice(&conflicts);
             let todo: Vec<u32> = conflicts.iter().chain(&new_cuts).copied().collect();
-            // Each edge's two sides with their shapes, and what each side's shapes could meet
-            // (gathered on first use).
-            type Sides = ([(u32, Loc, crate::tabs::Shapes); 2], [Option<Near>; 2]);
+            // Each edge's two sides (the side, its location and its shapes), made when first
+            // needed, what each side's shapes could meet (gathered on first use), and the sides.
+            type Side = (u32, Loc, crate::tabs::Shapes);
+            type Sides = ([Option<Side>; 2], [Option<Near>; 2], [u32; 2]);
+            let side = |st: &mut Self, s: u32| {
+                let loc = st.locate(m, s);
+                let (a, b) = st.side_at(m, s);
+                let fa = st.free_at(m, loc, a, b - a, true);
+                let fb = st.free_at(m, loc, b, a - b, false);
+                (s, loc, shapes(a, b, &st.o.tabs, fa, fb))
+            };
             let mut edges: Vec<Sides> = Vec::with_capacity(todo.len());
             // The lowest tabs of every edge first: when none of an edge's has room, no tab has,
             // and the move is refused before any tab is placed (tabs placed for other edges
             // play no part in this test, so its answer is the same whenever it is asked).
             for &c in &todo {
-                let pc = self.gluing.partner[c as usize];
-                let side = |st: &mut Self, s: u32| {
-                    let loc = st.locate(m, s);
-                    let (a, b) = st.side_at(m, s);
-                    let fa = st.free_at(m, loc, a, b - a, true);
-                    let fb = st.free_at(m, loc, b, a - b, false);
-                    (s, loc, shapes(a, b, &st.o.tabs, fa, fb))
-                };
-                let sides = [side(self, c), side(self, pc)];
+                let ends = [c, self.gluing.partner[c as usize]];
+                let mut sides: [Option<Side>; 2] = [None, None];
                 let mut nears: [Option<Near>; 2] = [None, None];
                 let mut any = false;
-                'low: for (k, (_, loc, list)) in sides.iter().enumerate() {
+                'low: for k in 0..2 {
+                    let (_, loc, list) = sides[k].insert(side(self, ends[k]));
                     let Some(low) = list.last().map(|x| x.1) else {
                         continue;
                     };
@@ -682,12 +684,26 @@ impl State<'_> {
                     stats.refused_tabs += 1;
                     return false;
                 }
-                edges.push((sides, nears));
+                edges.push((sides, nears, ends));
             }
             // Then each edge's best tab, clear of those placed before it.
-            for (sides, nears) in &mut edges {
+            for (sides, nears, ends) in &mut edges {
                 let mut best: Option<(Loc, u32, [DVec2; 4], f64)> = None;
-                for (k, (s, loc, list)) in sides.iter().enumerate() {
+                for k in 0..2 {
+                    if sides[k].is_none() {
+                        // The second side, not made above (the first side had room): no shape
+                        // of it is taller than its full height, so when the best so far is
+                        // that tall, none of them would be tried (see the loop below).
+                        if let Some(b) = &best {
+                            let (p, q) = self.side_at(m, ends[k]);
+                            let full = crate::tabs::heights((q - p).length(), &self.o.tabs).0;
+                            if b.3 >= full - 1e-9 {
+                                continue;
+                            }
+                        }
+                        sides[k] = Some(side(self, ends[k]));
+                    }
+                    let (s, loc, list) = sides[k].as_ref().unwrap();
                     let (s, loc) = (*s, *loc);
                     for &(poly, height) in list.iter() {
                         if best.as_ref().is_some_and(|x| x.3 >= height - 1e-9) {
