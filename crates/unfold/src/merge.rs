@@ -135,7 +135,9 @@ struct State<'a> {
     local: Vec<u32>,
     stamp: u32,
     /// Moves refused for overlapping faces: (glued side, cut fold or NONE, part size, target).
-    /// The same part moved onto the same island (which only grows) overlaps again.
+    /// The same part moved onto the same island (which only grows) overlaps again. Only whole
+    /// moves come here: branch moves (of [`State::dissolve`]) have their faces checked before
+    /// [`State::try_move`], which then checks no faces, so no branch key is ever in it.
     face_fail: FastSet<MoveKey>,
     /// Moves refused for want of room for a tab, with the target's size then: not tried again
     /// until the target changed (a heuristic: other islands may have changed too).
@@ -448,7 +450,8 @@ impl State<'_> {
         // Moves remembered as refused first (the part's size is known without gathering it).
         let part_len = cut.map_or_else(|| self.len(from), |c| c.1.len());
         let key = (e, cut.map_or(NONE, |c| c.0), part_len as u32, to as u32);
-        if self.face_fail.contains(&key) {
+        // Only whole moves are ever in `face_fail` (see there).
+        if cut.is_none() && self.face_fail.contains(&key) {
             stats.refused_faces += 1;
             return false;
         }
@@ -486,6 +489,7 @@ impl State<'_> {
             self.in_part[f as usize] = false;
         }
         if stats.refused_faces > before.0 {
+            debug_assert!(cut.is_none(), "only whole moves check their faces here");
             self.face_fail.insert(key);
         }
         if stats.refused_tabs > before.1 {
@@ -1226,7 +1230,7 @@ impl State<'_> {
                     continue;
                 }
                 let key = (e, g, size as u32, to);
-                if self.face_fail.contains(&key) {
+                if !branch && self.face_fail.contains(&key) {
                     known[ci] = Known::FaceFail { to };
                     continue;
                 }
