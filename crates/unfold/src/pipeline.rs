@@ -20,7 +20,7 @@ use crate::outline::cut_loops;
 use crate::overlap::FastMap as HashMap;
 use crate::split::{balanced_fold, cut_fold, fold_path};
 use crate::stocks::{StockError, StockSet, assign_stocks};
-use crate::tabs::{Tab, TabMode, TabOptions, place_tabs};
+use crate::tabs::{FaceGrids, Tab, TabMode, TabOptions, place_tabs_reusing};
 use crate::weights::WeightOptions;
 use glam::{DVec2, DVec3};
 use mesh::Mesh;
@@ -468,9 +468,18 @@ pub fn papercraft(
     let (mut splits_for_tabs, mut splits_for_pages) = (0, 0);
     let mut previous: Option<Vec<Tab>> = None;
     let mut untabbed = 0;
+    // The face grids of islands no cut has changed, from one round to the next.
+    let mut grids = FaceGrids::default();
     let tabs: Vec<Tab> = loop {
         let keep = previous.as_deref();
-        let (tabs, conflicts) = place_tabs(&net, &gluing, &options.tabs, options.eps_mm, keep);
+        let (tabs, conflicts) = place_tabs_reusing(
+            &net,
+            &gluing,
+            &options.tabs,
+            options.eps_mm,
+            keep,
+            &mut grids,
+        );
         let mut changed = vec![false; net.islands.len()];
         if !conflicts.is_empty() {
             for c in &conflicts {
@@ -488,6 +497,7 @@ pub fn papercraft(
                     changed[isl] = true;
                     changed.push(true);
                     cut_fold(&mut net, &gluing, h);
+                    grids.forget(isl);
                     splits_for_tabs += 1;
                 }
             }
@@ -529,6 +539,7 @@ pub fn papercraft(
         for i in oversize {
             if let Some(h) = balanced_fold(&net, &gluing, i, &areas) {
                 cut_fold(&mut net, &gluing, h);
+                grids.forget(i);
                 splits_for_pages += 1;
             }
         }

@@ -486,6 +486,37 @@ pub fn place_tabs(
     eps: f64,
     keep: Option<&[Tab]>,
 ) -> (Vec<Tab>, Vec<Conflict>) {
+    place_tabs_reusing(net, gluing, options, eps, keep, &mut FaceGrids::default())
+}
+
+/// The face grids [`place_tabs_reusing`] made, by island, for a later call on the same net cut
+/// into more islands: a grid is used again only while its island is unchanged (the caller
+/// forgets the grids of the islands it cuts, [`FaceGrids::forget`]).
+#[derive(Default)]
+pub struct FaceGrids {
+    grids: Vec<Option<Grid>>,
+}
+
+impl FaceGrids {
+    /// Island `i` changed (lost faces, or is new): its grid is made again.
+    pub fn forget(&mut self, i: usize) {
+        if let Some(g) = self.grids.get_mut(i) {
+            *g = None;
+        }
+    }
+}
+
+/// [`place_tabs`], taking the face grids of islands unchanged since an earlier call from
+/// `grids` (each is the grid this call would make: the same island, the same cells) and
+/// leaving this call's grids there.
+pub fn place_tabs_reusing(
+    net: &Net,
+    gluing: &Gluing,
+    options: &TabOptions,
+    eps: f64,
+    keep: Option<&[Tab]>,
+    grids: &mut FaceGrids,
+) -> (Vec<Tab>, Vec<Conflict>) {
     if options.mode == TabMode::None {
         return (Vec::new(), Vec::new());
     }
@@ -495,18 +526,24 @@ pub fn place_tabs(
     };
     let cell = (1.5 * mean).max(options.height_mm).max(1e-6);
     // Each island's own grids (built in parallel, each the same on any thread).
+    let mut old: Vec<Option<Grid>> = std::mem::take(&mut grids.grids);
+    old.resize_with(net.islands.len(), || None);
     let mut index: Vec<IslandIndex> = net
         .islands
         .par_iter()
-        .map(|isl| {
+        .zip(old.into_par_iter())
+        .map(|(isl, old)| {
             let (lo, hi) = bounds(isl.corners.as_flattened());
             // Faces in cells of their own size (every look-up of this grid asks for the
             // least overlapping id or the least free angle, which no cell size changes).
-            let mut g = Grid::with_room(mean.max(1e-6), isl.corners.len(), lo, hi);
-            for (k, t) in isl.corners.iter().enumerate() {
-                let (lo, hi) = bounds(t);
-                g.insert(lo, hi, k as u32);
-            }
+            let g = old.unwrap_or_else(|| {
+                let mut g = Grid::with_room(mean.max(1e-6), isl.corners.len(), lo, hi);
+                for (k, t) in isl.corners.iter().enumerate() {
+                    let (lo, hi) = bounds(t);
+                    g.insert(lo, hi, k as u32);
+                }
+                g
+            });
             // Tabs reach at most a tab height beyond the faces.
             let reach = DVec2::splat(options.height_mm);
             IslandIndex {
@@ -689,6 +726,7 @@ pub fn place_tabs(
         }
     }
     tabs.sort_by_key(|t| t.side);
+    grids.grids = index.into_iter().map(|ix| Some(ix.faces)).collect();
     (tabs, conflicts)
 }
 
