@@ -410,6 +410,8 @@ pub fn grow_islands(
     }
     let urgent_limit = options.urgent_options as u32;
     let mut heap: std::collections::BinaryHeap<Urgent> = Default::default();
+    // The option count each edge was last queued with (0: never).
+    let mut queued = vec![0u32; 3 * n];
     let mut touched: Vec<usize> = Vec::new();
     let mut next = 0usize;
 
@@ -431,7 +433,10 @@ pub fn grow_islands(
                         continue;
                     }
                     let e = s.min(q);
-                    if live[e as usize] {
+                    // An edge already waiting with this count needs no second entry (a popped
+                    // edge is no longer live, so a live edge's last entry still waits).
+                    if live[e as usize] && queued[e as usize] != c {
+                        queued[e as usize] = c;
                         heap.push(Urgent {
                             options: c,
                             weight: weight[e as usize],
