@@ -135,7 +135,9 @@ struct State<'a> {
     local: Vec<u32>,
     stamp: u32,
     /// Moves refused for overlapping faces: (glued side, cut fold or NONE, part size, target).
-    /// The same part moved onto the same island (which only grows) overlaps again.
+    /// The same part moved onto the same island (which only grows) overlaps again. Only whole
+    /// moves come here: branch moves (of [`State::dissolve`]) have their faces checked before
+    /// [`State::try_move`], which then checks no faces, so no branch key is ever in it.
     face_fail: FastSet<MoveKey>,
     /// Moves refused for want of room for a tab, with the target's size then: not tried again
     /// until the target changed (a heuristic: other islands may have changed too).
@@ -448,7 +450,8 @@ impl State<'_> {
         // Moves remembered as refused first (the part's size is known without gathering it).
         let part_len = cut.map_or_else(|| self.len(from), |c| c.1.len());
         let key = (e, cut.map_or(NONE, |c| c.0), part_len as u32, to as u32);
-        if self.face_fail.contains(&key) {
+        // Only whole moves are ever in `face_fail` (see there).
+        if cut.is_none() && self.face_fail.contains(&key) {
             stats.refused_faces += 1;
             return false;
         }
@@ -486,6 +489,7 @@ impl State<'_> {
             self.in_part[f as usize] = false;
         }
         if stats.refused_faces > before.0 {
+            debug_assert!(cut.is_none(), "only whole moves check their faces here");
             self.face_fail.insert(key);
         }
         if stats.refused_tabs > before.1 {
@@ -642,26 +646,28 @@ impl State<'_> {
             let mut skip = removed.clone();
             skip.extend_from_slice(&conflicts);
             let todo: Vec<u32> = conflicts.iter().chain(&new_cuts).copied().collect();
-            // Each edge's two sides with their shapes, and what each side's shapes could meet
-            // (gathered on first use).
-            type Sides = ([(u32, Loc, crate::tabs::Shapes); 2], [Option<Near>; 2]);
+            // Each edge's two sides (the side, its location and its shapes), made when first
+            // needed, what each side's shapes could meet (gathered on first use), and the sides.
+            type Side = (u32, Loc, crate::tabs::Shapes);
+            type Sides = ([Option<Side>; 2], [Option<Near>; 2], [u32; 2]);
+            let side = |st: &mut Self, s: u32| {
+                let loc = st.locate(m, s);
+                let (a, b) = st.side_at(m, s);
+                let fa = st.free_at(m, loc, a, b - a, true);
+                let fb = st.free_at(m, loc, b, a - b, false);
+                (s, loc, shapes(a, b, &st.o.tabs, fa, fb))
+            };
             let mut edges: Vec<Sides> = Vec::with_capacity(todo.len());
             // The lowest tabs of every edge first: when none of an edge's has room, no tab has,
             // and the move is refused before any tab is placed (tabs placed for other edges
             // play no part in this test, so its answer is the same whenever it is asked).
             for &c in &todo {
-                let pc = self.gluing.partner[c as usize];
-                let side = |st: &mut Self, s: u32| {
-                    let loc = st.locate(m, s);
-                    let (a, b) = st.side_at(m, s);
-                    let fa = st.free_at(m, loc, a, b - a, true);
-                    let fb = st.free_at(m, loc, b, a - b, false);
-                    (s, loc, shapes(a, b, &st.o.tabs, fa, fb))
-                };
-                let sides = [side(self, c), side(self, pc)];
+                let ends = [c, self.gluing.partner[c as usize]];
+                let mut sides: [Option<Side>; 2] = [None, None];
                 let mut nears: [Option<Near>; 2] = [None, None];
                 let mut any = false;
-                'low: for (k, (_, loc, list)) in sides.iter().enumerate() {
+                'low: for k in 0..2 {
+                    let (_, loc, list) = sides[k].insert(side(self, ends[k]));
                     let Some(low) = list.last().map(|x| x.1) else {
                         continue;
                     };
@@ -682,12 +688,26 @@ impl State<'_> {
                     stats.refused_tabs += 1;
                     return false;
                 }
-                edges.push((sides, nears));
+                edges.push((sides, nears, ends));
             }
             // Then each edge's best tab, clear of those placed before it.
-            for (sides, nears) in &mut edges {
+            for (sides, nears, ends) in &mut edges {
                 let mut best: Option<(Loc, u32, [DVec2; 4], f64)> = None;
-                for (k, (s, loc, list)) in sides.iter().enumerate() {
+                for k in 0..2 {
+                    if sides[k].is_none() {
+                        // The second side, not made above (the first side had room): no shape
+                        // of it is taller than its full height, so when the best so far is
+                        // that tall, none of them would be tried (see the loop below).
+                        if let Some(b) = &best {
+                            let (p, q) = self.side_at(m, ends[k]);
+                            let full = crate::tabs::heights((q - p).length(), &self.o.tabs).0;
+                            if b.3 >= full - 1e-9 {
+                                continue;
+                            }
+                        }
+                        sides[k] = Some(side(self, ends[k]));
+                    }
+                    let (s, loc, list) = sides[k].as_ref().unwrap();
                     let (s, loc) = (*s, *loc);
                     for &(poly, height) in list.iter() {
                         if best.as_ref().is_some_and(|x| x.3 >= height - 1e-9) {
@@ -942,10 +962,17 @@ impl State<'_> {
         }
     }
 
-    /// Whether face `f` (of the island of side `e`) overlaps the island of `e`'s partner when
-    /// moved onto it along `e`. Answers are kept in `cache` while that island only grows (a
-    /// blocked face stays blocked; a clear one is checked again against the new faces).
-    fn blocked(&mut self, e: u32, f: u32, cache: &mut [Option<Blocked>]) -> bool {
+    /// Whether any of `faces` (of the island of side `e`, in this order, stopping at the first)
+    /// overlaps the island of `e`'s partner when moved onto it along `e`. Answers are kept in
+    /// `cache` while that island only grows (a blocked face stays blocked; a clear one is
+    /// checked again against the new faces only). What does not depend on the face (the target,
+    /// the motion, the entry's validity) is found once per call.
+    fn blocked(
+        &self,
+        e: u32,
+        faces: impl IntoIterator<Item = u32>,
+        cache: &mut [Option<Blocked>],
+    ) -> bool {
         let pe = self.gluing.partner[e as usize];
         let from = self.island_of[(e / 3) as usize] as usize;
         let to = self.island_of[(pe / 3) as usize] as usize;
@@ -955,47 +982,68 @@ impl State<'_> {
         if stale {
             let (p0, p1) = self.side_of(pe);
             let (q0, q1) = self.side_of(e);
-            cache[ke] = Some(Blocked {
-                to,
-                shrunk: self.shrunk[to],
-                r: join_motion(p0, p1, q0, q1),
-                state: vec![0; cache.len() / 3],
-                hits: Vec::new(),
-            });
+            let r = join_motion(p0, p1, q0, q1);
+            let n = cache.len() / 3;
+            // An entry made stale keeps its buffers.
+            match &mut cache[ke] {
+                Some(b) => {
+                    b.to = to;
+                    b.shrunk = self.shrunk[to];
+                    b.r = r;
+                    b.state.clear();
+                    b.state.resize(n, 0);
+                    b.hits.clear();
+                }
+                slot => {
+                    *slot = Some(Blocked {
+                        to,
+                        shrunk: self.shrunk[to],
+                        r,
+                        state: vec![0; n],
+                        hits: Vec::new(),
+                    })
+                }
+            }
         }
-        let lf = self.local[f as usize] as usize;
         let b = cache[ke].as_mut().unwrap();
-        let (blocked, checked) = (b.state[lf] & 1 == 1, (b.state[lf] >> 1) as usize);
-        if blocked || checked == to_len {
-            return blocked;
-        }
         let eps = self.o.eps_mm;
         let w = self.isl[from].as_ref().unwrap();
         let wt = self.isl[to].as_ref().unwrap();
-        let t = moved(&b.r, &w.corners[self.slot[f as usize] as usize]);
-        let (lo, hi) = bounds(&t);
-        let hit = if !boxes_overlap(lo, hi, wt.lo, wt.hi, eps) {
-            // Past the target's box (which holds every face box): no face box passes below.
-            false
-        } else if checked == 0 {
-            wt.face_grid.any(lo, hi, |c| {
-                let (ulo, uhi) = wt.boxes[c as usize];
-                boxes_overlap(lo, hi, ulo, uhi, eps)
-                    && convex_overlap(&t, &wt.corners[c as usize], eps)
-            })
-        } else {
-            wt.corners[checked..]
-                .iter()
-                .zip(&wt.boxes[checked..])
-                .any(|(u, &(ulo, uhi))| {
-                    boxes_overlap(lo, hi, ulo, uhi, eps) && convex_overlap(&t, u, eps)
+        for f in faces {
+            let lf = self.local[f as usize] as usize;
+            let (blocked, checked) = (b.state[lf] & 1 == 1, (b.state[lf] >> 1) as usize);
+            if blocked {
+                return true;
+            }
+            if checked == to_len {
+                continue;
+            }
+            let t = moved(&b.r, &w.corners[self.slot[f as usize] as usize]);
+            let (lo, hi) = bounds(&t);
+            let hit = if !boxes_overlap(lo, hi, wt.lo, wt.hi, eps) {
+                // Past the target's box (which holds every face box): no face box passes below.
+                false
+            } else if checked == 0 {
+                wt.face_grid.any(lo, hi, |c| {
+                    let (ulo, uhi) = wt.boxes[c as usize];
+                    boxes_overlap(lo, hi, ulo, uhi, eps)
+                        && convex_overlap(&t, &wt.corners[c as usize], eps)
                 })
-        };
-        b.state[lf] = ((to_len as u32) << 1) | hit as u32;
-        if hit {
-            b.hits.push(f);
+            } else {
+                wt.corners[checked..]
+                    .iter()
+                    .zip(&wt.boxes[checked..])
+                    .any(|(u, &(ulo, uhi))| {
+                        boxes_overlap(lo, hi, ulo, uhi, eps) && convex_overlap(&t, u, eps)
+                    })
+            };
+            b.state[lf] = ((to_len as u32) << 1) | hit as u32;
+            if hit {
+                b.hits.push(f);
+                return true;
+            }
         }
-        hit
+        false
     }
 
     /// Whether what `b` knows about moving faces along `e` still holds: the target is the same
@@ -1182,7 +1230,7 @@ impl State<'_> {
                     continue;
                 }
                 let key = (e, g, size as u32, to);
-                if self.face_fail.contains(&key) {
+                if !branch && self.face_fail.contains(&key) {
                     known[ci] = Known::FaceFail { to };
                     continue;
                 }
@@ -1235,15 +1283,21 @@ impl State<'_> {
                     continue;
                 }
                 let blocked = match span {
-                    _ if !branch => faces.iter().any(|&f| self.blocked(e, f, &mut cache)),
-                    Some((lo, hi, true)) => order[lo..hi]
-                        .iter()
-                        .any(|&k| self.blocked(e, faces[k as usize], &mut cache)),
-                    Some((lo, hi, false)) => order[..lo]
-                        .iter()
-                        .chain(&order[hi..])
-                        .any(|&k| self.blocked(e, faces[k as usize], &mut cache)),
-                    None => part.iter().any(|&f| self.blocked(e, f, &mut cache)),
+                    _ if !branch => self.blocked(e, faces.iter().copied(), &mut cache),
+                    Some((lo, hi, true)) => self.blocked(
+                        e,
+                        order[lo..hi].iter().map(|&k| faces[k as usize]),
+                        &mut cache,
+                    ),
+                    Some((lo, hi, false)) => self.blocked(
+                        e,
+                        order[..lo]
+                            .iter()
+                            .chain(&order[hi..])
+                            .map(|&k| faces[k as usize]),
+                        &mut cache,
+                    ),
+                    None => self.blocked(e, part.iter().copied(), &mut cache),
                 };
                 if blocked {
                     known[ci] = Known::Dead { to, shrunk };
