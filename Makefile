@@ -92,8 +92,9 @@ data: build
 #   stand out; 5-fold error 12.6% -> 12.4%);
 # - press: 2 turns and nothing else: the context patch and more turns lower its error on the
 #   generated data (18.9% -> 14.1%) but turn the real cell phone's keypad below its back;
-# - touch: 6 turns, the context patch and the up inputs (each point's height along up and
-#   distance from the vertical axis; 5-fold error 12.1% -> 8.1% -> 7.0%; real AUC 0.78 -> 0.96 ->
+# - touch: 6 turns, the context patch, the up inputs (each point's height along up and
+#   distance from the vertical axis) and a wider network (hidden 200,200,100,50) with 16 view
+#   pairs per comparison (5-fold error 12.1% -> 8.1% -> 7.0% -> 5.6%; real AUC 0.78 -> 0.96 ->
 #   1.00: Spot's head, not its hooves, highest, and every statue's head above its feet). The up
 #   inputs are not used for grasp and press: on the generated data they help (press 18.9% ->
 #   13.5% with the depth gain and the position inputs), but real tools and phones do not stand
@@ -103,7 +104,7 @@ PROFILE_FLAGS := --optimizer adam --lr 3e-4 --passes 200 --seed 1 --pose auto-up
 CONTEXT_FLAGS := --context-window-px 300 --context-stride-px 20
 GRASP_FLAGS := $(PROFILE_FLAGS) --rotations 2 $(CONTEXT_FLAGS) --depth-gain 4 --position-inputs
 PRESS_FLAGS := $(PROFILE_FLAGS) --rotations 2
-TOUCH_FLAGS := $(PROFILE_FLAGS) --rotations 6 $(CONTEXT_FLAGS) --up-inputs
+TOUCH_FLAGS := $(PROFILE_FLAGS) --rotations 6 $(CONTEXT_FLAGS) --up-inputs --hidden 200,200,100,50 --view-pairs 16
 profiles: build
 	@test -f data/grasp/rankings.jsonl || { echo "no data/: run make data first"; exit 2; }
 	$(TACTILE) train data/grasp/rankings.jsonl -o profiles/grasp.model.json $(GRASP_FLAGS)
