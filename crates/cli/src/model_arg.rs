@@ -367,7 +367,7 @@ pub fn note_up(mesh: &Mesh, source: &Path, model: &AnyModel, up: UpChoice, ui: &
             (None, saliency::pose::PoseMode::AsIs) => {
                 "the model keeps the file's +z up".to_string()
             }
-            (None, saliency::pose::PoseMode::AutoUp) => {
+            (None, saliency::pose::PoseMode::AutoUp | saliency::pose::PoseMode::AutoUpFlat) => {
                 let s: Vec<String> = scores
                     .iter()
                     .map(|(u, s)| format!("{} {:.2}", u.name(), s))

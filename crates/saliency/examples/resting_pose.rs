@@ -1,5 +1,5 @@
-//! Prints the up `saliency::pose` chooses for each mesh, with the footprint scores:
-//! `cargo run --release -p saliency --example resting_pose -- MESH...`
+//! Prints the up `saliency::pose` chooses for each mesh under auto-up and auto-up-flat, with the
+//! footprint scores: `cargo run --release -p saliency --example resting_pose -- MESH...`
 fn main() {
     for path in std::env::args().skip(1) {
         let bytes = std::fs::read(&path).unwrap();
@@ -8,16 +8,23 @@ fn main() {
             .and_then(|e| e.to_str())
             .map(str::to_owned);
         let m = meshio::read_canonical(&bytes, ext.as_deref()).unwrap().mesh;
-        let (up, scores) = saliency::pose::choose_up(&m, saliency::pose::PoseMode::AutoUp);
         let name = std::path::Path::new(&path)
             .file_stem()
             .unwrap()
             .to_string_lossy()
             .into_owned();
-        let s: Vec<String> = scores
-            .iter()
-            .map(|(u, s)| format!("{} {:.3}", u.name(), s))
-            .collect();
-        println!("{name:32} up {}   ({})", up.name(), s.join(", "));
+        let mut line = format!("{name:32}");
+        for (label, mode) in [
+            ("auto-up", saliency::pose::PoseMode::AutoUp),
+            ("auto-up-flat", saliency::pose::PoseMode::AutoUpFlat),
+        ] {
+            let (up, scores) = saliency::pose::choose_up(&m, mode);
+            let s: Vec<String> = scores
+                .iter()
+                .map(|(u, s)| format!("{} {:.3}", u.name(), s))
+                .collect();
+            line += &format!(" {label} {} ({})", up.name(), s.join(", "));
+        }
+        println!("{line}");
     }
 }

@@ -70,7 +70,7 @@ pub struct PatchOptions {
     /// these do not depend on the view, so a point on a phone's top face (its screen) and one on
     /// its bottom face (its back), which give the same flat patch from above and from below,
     /// differ, as do the top of a statue's head and its base. Meaningful where up is known (the
-    /// auto-up pose, or an `--up` given at inference); turns about up, which the training
+    /// auto-up poses, or an `--up` given at inference); turns about up, which the training
     /// augmentation draws, leave them unchanged (default false).
     #[serde(default, skip_serializing_if = "is_false")]
     pub up_inputs: bool,

@@ -13,6 +13,13 @@
 //!   area over the bounding box's cross-section. A mug on its foot ring, a statue on its feet or
 //!   pedestal, a cow on four hooves cover much of their cross-section; the same objects on their
 //!   sides touch the ground along a line. The higher score wins (+Z on a tie).
+//! - [`PoseMode::AutoUpFlat`] is the same test with a slab of [`FOOTPRINT_SLAB`] of the
+//!   bounding-box diagonal for both candidates. A share of each candidate's own extent gives a
+//!   thin object's back a slab a few times thinner than its edges', so a phone, a watch or a knife
+//!   with a gently rounded back was found standing on a narrow flat edge (the ContactDB cell
+//!   phone: footprint 0.05 on its back against 0.53 on its side; with the diagonal slab 0.86
+//!   against 0.65, keypad up). A separate mode, not a change to `AutoUp`, because a model must be
+//!   used with the rule it was trained with: the model file stores its mode.
 //! - [`PoseMode::AsIs`] keeps the file's +Z up (the paper's behaviour; model files from before
 //!   this setting mean this).
 //!
@@ -33,6 +40,8 @@ pub enum PoseMode {
     AsIs,
     /// +Z or +Y, whichever the mesh stands on (see the module docs).
     AutoUp,
+    /// As `AutoUp`, the ground slab a share of the bounding-box diagonal (see the module docs).
+    AutoUpFlat,
 }
 
 /// A signed axis of the mesh's file frame that is up.
@@ -110,8 +119,9 @@ impl std::str::FromStr for Up {
 pub const FOOTPRINT_SLAB: f32 = 0.02;
 
 /// The footprint score of standing with `up` up: the area of the convex hull of the lowest
-/// vertices over the bounding box's cross-section (0 to 1).
-pub fn footprint_score(mesh: &Mesh, up: Up) -> f64 {
+/// vertices (those within [`FOOTPRINT_SLAB`] of the extent along up, or with `flat` of the
+/// bounding-box diagonal) over the bounding box's cross-section (0 to 1).
+pub fn footprint_score(mesh: &Mesh, up: Up, flat: bool) -> f64 {
     let u = up.vector();
     let q = up.to_z();
     let heights: Vec<f32> = mesh.positions.iter().map(|p| p.dot(u)).collect();
@@ -124,7 +134,13 @@ pub fn footprint_score(mesh: &Mesh, up: Up) -> f64 {
     if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
         return 0.0;
     }
-    let cut = lo + FOOTPRINT_SLAB * (hi - lo);
+    let slab = if flat {
+        let b = mesh::bounding_box(&mesh.positions);
+        (b.max - b.min).length()
+    } else {
+        hi - lo
+    };
+    let cut = lo + FOOTPRINT_SLAB * slab;
     let ground: Vec<DVec2> = mesh
         .positions
         .iter()
@@ -190,10 +206,11 @@ fn hull_area(mut p: Vec<DVec2>) -> f64 {
 pub fn choose_up(mesh: &Mesh, mode: PoseMode) -> (Up, Vec<(Up, f64)>) {
     match mode {
         PoseMode::AsIs => (Up::PosZ, Vec::new()),
-        PoseMode::AutoUp => {
+        PoseMode::AutoUp | PoseMode::AutoUpFlat => {
+            let flat = mode == PoseMode::AutoUpFlat;
             let scores = vec![
-                (Up::PosZ, footprint_score(mesh, Up::PosZ)),
-                (Up::PosY, footprint_score(mesh, Up::PosY)),
+                (Up::PosZ, footprint_score(mesh, Up::PosZ, flat)),
+                (Up::PosY, footprint_score(mesh, Up::PosY, flat)),
             ];
             let best = if scores[1].1 > scores[0].1 {
                 Up::PosY
@@ -241,6 +258,29 @@ mod tests {
         let (up, scores) = choose_up(&y, PoseMode::AutoUp);
         assert_eq!(up, Up::PosY, "{scores:?}");
         assert_eq!(choose_up(&y, PoseMode::AsIs).0, Up::PosZ);
+    }
+
+    #[test]
+    fn a_flat_phone_with_a_rounded_back_lies_on_its_back_under_auto_up_flat() {
+        // 140 x 70 x 10 mm with its back bulging 2 mm down in the middle (zero at the ends),
+        // flat sides: the ContactDB phone's case. AutoUp's slab (2% of each extent) holds only
+        // a strip of the back but the whole flat side, so it stands the phone on its side;
+        // AutoUpFlat's slab (2% of the diagonal, 3.1 mm) holds the whole back.
+        let mut m = crate::synthetic::grid_box(Vec3::new(140.0, 70.0, 10.0), 16);
+        for p in &mut m.positions {
+            if p.z < -4.99 {
+                p.z -= 2.0 * (1.0 - (p.x / 70.0).powi(2));
+            }
+        }
+        let (up, scores) = choose_up(&m, PoseMode::AutoUp);
+        assert_eq!(up, Up::PosY, "{scores:?}");
+        let (up, scores) = choose_up(&m, PoseMode::AutoUpFlat);
+        assert_eq!(up, Up::PosZ, "{scores:?}");
+        assert!(scores[0].1 > 0.95 && scores[1].1 < 0.95, "{scores:?}");
+        // Objects that stand on a base stand the same way under both.
+        for mode in [PoseMode::AutoUp, PoseMode::AutoUpFlat] {
+            assert_eq!(choose_up(&mug(), mode).0, Up::PosZ);
+        }
     }
 
     #[test]

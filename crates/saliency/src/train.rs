@@ -326,7 +326,7 @@ fn mesh_patches(
     let mut rotations = vec![base];
     for _ in 0..options.rotations {
         rotations.push(match options.views.pose {
-            crate::pose::PoseMode::AutoUp => {
+            crate::pose::PoseMode::AutoUp | crate::pose::PoseMode::AutoUpFlat => {
                 base * Quat::from_rotation_z(rng.random::<f32>() * std::f32::consts::TAU)
             }
             crate::pose::PoseMode::AsIs => random_rotation(&mut rng),

@@ -28,6 +28,10 @@ pub enum OptimizerArg {
 pub enum PoseArg {
     /// +z or +y, whichever the mesh stands on (saliency::pose).
     AutoUp,
+    /// As auto-up, with the ground slab a share of the bounding-box diagonal for both
+    /// candidates, so thin objects with rounded backs (phones, watches) are found lying on
+    /// their backs (saliency::pose).
+    AutoUpFlat,
     /// The file's +z (the paper's upright meshes).
     AsIs,
 }
@@ -118,7 +122,7 @@ pub struct TrainSettings {
     #[arg(long)]
     pub position_inputs: bool,
     /// Two more inputs: the patch centre's height along the mesh's up and its distance from the
-    /// vertical axis, the same from every view (needs `--pose auto-up`).
+    /// vertical axis, the same from every view (needs `--pose auto-up` or `auto-up-flat`).
     #[arg(long)]
     pub up_inputs: bool,
     /// Hidden layer sizes, comma-separated (the input is the patch size, the output 1).
@@ -233,6 +237,7 @@ impl TrainSettings {
                 scale,
                 pose: match a.pose {
                     PoseArg::AutoUp => saliency::pose::PoseMode::AutoUp,
+                    PoseArg::AutoUpFlat => saliency::pose::PoseMode::AutoUpFlat,
                     PoseArg::AsIs => saliency::pose::PoseMode::AsIs,
                 },
                 ..ViewOptions::default()
