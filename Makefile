@@ -90,20 +90,24 @@ data: build
 #   paper's 75-pixel patch, the main patch's depths x 4 and the patch centre's position in its
 #   view as inputs (real-mesh AUC 0.80 -> 0.89: the knife, teapot, hammer and spatula handles
 #   stand out; 5-fold error 12.6% -> 12.4%);
-# - press: 2 turns and nothing else: the context patch and more turns lower its error on the
-#   generated data (18.9% -> 14.1%) but turn the real cell phone's keypad below its back;
+# - press: 2 turns, the main patch's depths x 4, the position inputs, the up inputs, and the
+#   flat auto-up (`--pose auto-up-flat`: the ground slab a share of the diagonal, so phones and
+#   watches lie on their backs; with plain auto-up the real cell phone stood on its side and the
+#   up inputs put its keypad below its back, AUC 0.85 -> 0.68). Table 1 error 18.8% -> 14.0%;
+#   real AUC 0.895 -> 0.984 (the cell phone's keypad face over its back 0.85 -> 1.00). The
+#   context patch lowers the generated error too but turns the real phone's keypad below its back;
 # - touch: 6 turns, the context patch, the up inputs (each point's height along up and
 #   distance from the vertical axis) and a wider network (hidden 200,200,100,50) with 16 view
 #   pairs per comparison (5-fold error 12.1% -> 8.1% -> 7.0% -> 5.6%; real AUC 0.78 -> 0.96 ->
-#   1.00: Spot's head, not its hooves, highest, and every statue's head above its feet). The up
-#   inputs are not used for grasp and press: on the generated data they help (press 18.9% ->
-#   13.5% with the depth gain and the position inputs), but real tools and phones do not stand
-#   as the generated ones do (the real cell phone's keypad face is not its top: AUC 0.85 -> 0.68;
-#   the YCB screwdriver 0.61 -> 0.53).
-PROFILE_FLAGS := --optimizer adam --lr 3e-4 --passes 200 --seed 1 --pose auto-up
+#   1.00: Spot's head, not its hooves, highest, and every statue's head above its feet).
+# Grasp takes neither the up inputs nor the flat auto-up: with the up inputs the real YCB
+# screwdriver falls to 0.53 and the hammer to 0.64; the flat auto-up re-poses the generated
+# knives, shovels and watches and the screwdriver falls to 0.54.
+TRAIN_FLAGS := --optimizer adam --lr 3e-4 --passes 200 --seed 1
+PROFILE_FLAGS := $(TRAIN_FLAGS) --pose auto-up
 CONTEXT_FLAGS := --context-window-px 300 --context-stride-px 20
 GRASP_FLAGS := $(PROFILE_FLAGS) --rotations 2 $(CONTEXT_FLAGS) --depth-gain 4 --position-inputs
-PRESS_FLAGS := $(PROFILE_FLAGS) --rotations 2
+PRESS_FLAGS := $(TRAIN_FLAGS) --pose auto-up-flat --rotations 2 --depth-gain 4 --position-inputs --up-inputs
 TOUCH_FLAGS := $(PROFILE_FLAGS) --rotations 6 $(CONTEXT_FLAGS) --up-inputs --hidden 200,200,100,50 --view-pairs 16
 profiles: build
 	@test -f data/grasp/rankings.jsonl || { echo "no data/: run make data first"; exit 2; }
