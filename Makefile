@@ -93,8 +93,10 @@ data: build
 # - press: 2 turns, the main patch's depths x 4, the position inputs, the up inputs, and the
 #   flat auto-up (`--pose auto-up-flat`: the ground slab a share of the diagonal, so phones and
 #   watches lie on their backs; with plain auto-up the real cell phone stood on its side and the
-#   up inputs put its keypad below its back, AUC 0.85 -> 0.68). Table 1 error 18.8% -> 14.0%;
-#   real AUC 0.895 -> 0.984 (the cell phone's keypad face over its back 0.85 -> 1.00). The
+#   up inputs put its keypad below its back, AUC 0.85 -> 0.68), and a wider network (hidden
+#   200,200,100,50). Table 1 error 18.8% -> 14.0% -> 10.6% (16 view pairs as well: 9.9%, but the
+#   table then takes 11 minutes); real AUC 0.895 -> 0.983 (the cell phone's keypad face over its
+#   back 0.85 -> 1.00). The
 #   context patch lowers the generated error too but turns the real phone's keypad below its back;
 # - touch: 6 turns, the context patch, the up inputs (each point's height along up and
 #   distance from the vertical axis) and a wider network (hidden 200,200,100,50) with 16 view
@@ -107,7 +109,7 @@ TRAIN_FLAGS := --optimizer adam --lr 3e-4 --passes 200 --seed 1
 PROFILE_FLAGS := $(TRAIN_FLAGS) --pose auto-up
 CONTEXT_FLAGS := --context-window-px 300 --context-stride-px 20
 GRASP_FLAGS := $(PROFILE_FLAGS) --rotations 2 $(CONTEXT_FLAGS) --depth-gain 4 --position-inputs
-PRESS_FLAGS := $(TRAIN_FLAGS) --pose auto-up-flat --rotations 2 --depth-gain 4 --position-inputs --up-inputs
+PRESS_FLAGS := $(TRAIN_FLAGS) --pose auto-up-flat --rotations 2 --depth-gain 4 --position-inputs --up-inputs --hidden 200,200,100,50
 TOUCH_FLAGS := $(PROFILE_FLAGS) --rotations 6 $(CONTEXT_FLAGS) --up-inputs --hidden 200,200,100,50 --view-pairs 16
 profiles: build
 	@test -f data/grasp/rankings.jsonl || { echo "no data/: run make data first"; exit 2; }
