@@ -350,19 +350,14 @@ pub struct UpAxis {
 }
 
 impl UpAxis {
-    /// The up axis `direction` of `mesh`.
+    /// The up axis `direction` of `mesh`, with the half extent read off its bounding box (the
+    /// box the views are centred on; exact for the axis directions [`crate::pose`] gives).
     pub fn of(mesh: &mesh::Mesh, direction: Vec3) -> UpAxis {
         let d = direction.normalize_or(Vec3::Z);
-        let (lo, hi) = mesh
-            .positions
-            .iter()
-            .map(|p| p.dot(d))
-            .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), h| {
-                (lo.min(h), hi.max(h))
-            });
+        let b = mesh::bounding_box(&mesh.positions);
         UpAxis {
             direction: d,
-            half_extent_mm: if hi > lo { 0.5 * (hi - lo) } else { 0.0 },
+            half_extent_mm: (0.5 * (b.max - b.min).dot(d.abs())).max(0.0),
         }
     }
 }
