@@ -115,6 +115,9 @@ pub struct FamilyCounts {
     pub comparisons: usize,
     pub more: usize,
     pub same: usize,
+    /// The latent order's own pairwise error on the family's `more` answers (see
+    /// [`ModalityReport::latent_error_rate`]).
+    pub latent_error_rate: f64,
 }
 
 /// What happened for one modality.
@@ -127,9 +130,17 @@ pub struct ModalityReport {
     pub from_tool: usize,
     pub more: usize,
     pub same: usize,
-    /// `more` answers that contradict the latent order: the noise floor no model can beat.
+    /// `more` answers that contradict the latent order (the latent of the vertex answered less
+    /// salient is higher).
     pub more_against_latent: usize,
     pub more_against_latent_rate: f64,
+    /// The error the latent saliency itself makes on the `more` answers, scored as `tactile
+    /// eval` scores a model: an answer against the latent order counts 1, an answer on a latent
+    /// tie (the two vertices' latent values equal) counts half, since the crowd's answer there
+    /// is a coin flip nothing on the mesh can predict. The floor of every model's error on
+    /// this data (per family in `families`): the paper's Table 1 (1.1 to 4.3%) bounds its
+    /// crowd's floor from above.
+    pub latent_error_rate: f64,
     pub hits: HitReport,
     pub families: BTreeMap<&'static str, FamilyCounts>,
 }
@@ -392,6 +403,9 @@ fn label_modality(
         families.entry(r.family).or_default().meshes += 1;
     }
     let (mut more, mut same, mut against) = (0, 0, 0);
+    // Latent error in half answers (ties count one half), in total and per family.
+    let mut latent_half_errors = 0usize;
+    let mut family_half_errors: BTreeMap<&'static str, usize> = BTreeMap::new();
     let mut push = |l: &Labelled, who: &Worker, source: &str| {
         let rec = &mut records[l.subject as usize];
         let (a, b, relation) = l.answer.to_pair(l.a, l.b);
@@ -402,9 +416,16 @@ fn label_modality(
             rankings::Relation::More => {
                 more += 1;
                 fam.more += 1;
-                if lat[a as usize] < lat[b as usize] {
-                    against += 1;
-                }
+                let half = match lat[a as usize].partial_cmp(&lat[b as usize]) {
+                    Some(std::cmp::Ordering::Less) => {
+                        against += 1;
+                        2
+                    }
+                    Some(std::cmp::Ordering::Equal) => 1,
+                    _ => 0,
+                };
+                latent_half_errors += half;
+                *family_half_errors.entry(rec.family).or_default() += half;
             }
             rankings::Relation::Same => {
                 same += 1;
@@ -428,6 +449,10 @@ fn label_modality(
     }
     for l in &tool_answers {
         push(l, &tool_users[l.worker as usize], "tool");
+    }
+    for (family, counts) in families.iter_mut() {
+        let half = family_half_errors.get(family).copied().unwrap_or(0);
+        counts.latent_error_rate = 0.5 * half as f64 / counts.more.max(1) as f64;
     }
     let files = list
         .into_iter()
@@ -455,6 +480,7 @@ fn label_modality(
         same,
         more_against_latent: against,
         more_against_latent_rate: against as f64 / more.max(1) as f64,
+        latent_error_rate: 0.5 * latent_half_errors as f64 / more.max(1) as f64,
         hits,
         families,
     };

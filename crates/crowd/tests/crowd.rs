@@ -9,7 +9,7 @@ use crowd::{DataOptions, simulate};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use shapes::{Family, Modality, Shape};
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 
 struct Owned {
     shape: Shape,
@@ -164,7 +164,7 @@ fn jsonl(m: &crowd::dataset::ModalityData) -> Vec<u8> {
 }
 
 #[test]
-fn the_data_resolves_against_its_meshes() {
+fn the_data_resolves_against_its_meshes_and_its_floor_is_the_latent_order_error() {
     let options = small_options(
         5,
         &[
@@ -229,6 +229,54 @@ fn the_data_resolves_against_its_meshes() {
         for r in &m.meshes {
             let csv = files[r.path.replace(".obj", ".latent.csv").as_str()];
             assert_eq!(csv.iter().filter(|&&b| b == b'\n').count(), r.vertices + 1);
+        }
+        // The floor is the latent order's own error on the `more` answers as written (ties
+        // half), recomputed here from the rankings and the latent files, per family too.
+        let latent: BTreeMap<&str, Vec<f32>> = m
+            .meshes
+            .iter()
+            .map(|r| {
+                let csv =
+                    std::str::from_utf8(files[r.path.replace(".obj", ".latent.csv").as_str()])
+                        .unwrap();
+                let values = csv
+                    .lines()
+                    .skip(1)
+                    .map(|l| l.split(',').next().unwrap().parse().unwrap())
+                    .collect();
+                (r.path.as_str(), values)
+            })
+            .collect();
+        let family_of: BTreeMap<&str, &str> = m
+            .meshes
+            .iter()
+            .map(|r| (r.path.as_str(), r.family))
+            .collect();
+        let mut half: BTreeMap<&str, (usize, usize)> = BTreeMap::new();
+        for c in m
+            .comparisons
+            .iter()
+            .filter(|c| c.relation == rankings::Relation::More)
+        {
+            let l = &latent[c.mesh.as_str()];
+            let (la, lb) = (l[c.a as usize], l[c.b as usize]);
+            let h = if la < lb { 2 } else { usize::from(la == lb) };
+            for key in ["", family_of[c.mesh.as_str()]] {
+                let e = half.entry(key).or_default();
+                e.0 += h;
+                e.1 += 1;
+            }
+        }
+        let rate = |(h, n): (usize, usize)| 0.5 * h as f64 / n as f64;
+        assert!((m.report.latent_error_rate - rate(half[""])).abs() < 1e-12);
+        assert!(m.report.latent_error_rate >= m.report.more_against_latent_rate);
+        for (family, counts) in &m.report.families {
+            assert!(
+                (counts.latent_error_rate - rate(half[family])).abs() < 1e-12,
+                "{family}: {} against {}",
+                counts.latent_error_rate,
+                rate(half[family])
+            );
         }
     }
     assert_eq!(data.summary.comparisons, 900);

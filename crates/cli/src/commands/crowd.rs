@@ -155,19 +155,20 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
     result.with_context(|| format!("cannot write the data in {}", out.display()))?;
 
     println!(
-        "{:<8} {:>7} {:>12} {:>10} {:>10} {:>9} {:>10}",
-        "modality", "meshes", "comparisons", "from HITs", "HITs", "rejected", "noise"
+        "{:<8} {:>7} {:>12} {:>10} {:>10} {:>9} {:>10} {:>9}",
+        "modality", "meshes", "comparisons", "from HITs", "HITs", "rejected", "noise", "floor"
     );
     for r in &data.summary.modalities {
         println!(
-            "{:<8} {:>7} {:>12} {:>10} {:>10} {:>8.1}% {:>9.1}%",
+            "{:<8} {:>7} {:>12} {:>10} {:>10} {:>8.1}% {:>9.1}% {:>8.1}%",
             r.modality.name(),
             r.meshes,
             r.comparisons,
             r.from_hits,
             r.hits.hits_submitted,
             100.0 * r.hits.rejection_rate,
-            100.0 * r.more_against_latent_rate
+            100.0 * r.more_against_latent_rate,
+            100.0 * r.latent_error_rate
         );
     }
     println!(
@@ -182,8 +183,18 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
         data.summary.hits_submitted,
         100.0 * data.summary.rejection_rate
     );
+    for r in &data.summary.modalities {
+        let floors: Vec<String> = r
+            .families
+            .iter()
+            .map(|(name, f)| format!("{name} {:.1}%", 100.0 * f.latent_error_rate))
+            .collect();
+        println!("floor, {}: {}", r.modality.name(), floors.join(", "));
+    }
     ui.note(format!(
-        "wrote {} (noise: share of `more` answers against the latent order)",
+        "wrote {} (noise: share of `more` answers against the latent order; floor: the latent \
+         order's own error on them, latent ties counted half, as `tactile eval` scores a model: \
+         no model can expect less)",
         out.display()
     ));
     Ok(())
