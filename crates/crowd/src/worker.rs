@@ -1,9 +1,17 @@
 //! The worker model: how one person answers "which of these two vertices is more likely to be
 //! grasped (pressed, touched), or are they the same?" (paper section 3, figure 2).
 //!
-//! A worker perceives each vertex's latent saliency with Gaussian noise (`noise`, the standard
-//! deviation, in saliency units) and answers `same` when the two perceived values differ by less
-//! than their `same_threshold`; otherwise the vertex perceived higher. Careless workers click at
+//! A worker perceives each vertex's latent saliency with Gaussian noise and answers `same` when
+//! the two perceived values differ by less than their `same_threshold`; otherwise the vertex
+//! perceived higher. The noise grows with the saliency perceived, as Weber's law has it for
+//! magnitudes: on a vertex of latent `l` its standard deviation is
+//! `noise * (l + weber_offset) / (0.5 + weber_offset)` (`noise` at mid saliency; with the default
+//! offset 0.25, a third of it where nothing invites the hand, 1.67 times it at the top). Two
+//! points of a bare panel are seen as equally unlikely to be pressed; two points of one handle
+//! are harder to call. With noise the same everywhere, careful workers answered `more` on a
+//! quarter of the pairs of two points of a microwave's bare housing, a coin flip nothing on the
+//! mesh predicts: the latent order itself then scored 10.8% wrong on the microwaves' answers,
+//! which the paper's Table 1 (1.1 to 4.3% for its models) rules out for its crowd. Careless workers click at
 //! random on HIT images, where they cannot tell control images from the rest, but pay attention
 //! on the qualification test, which is announced as a test; spammers click at random everywhere.
 //! Other tools (issue 9's HIT ingest) reuse this module to answer real HIT files.
@@ -30,8 +38,11 @@ pub struct Worker {
     /// Written as the `worker` field of every comparison this worker answers.
     pub id: String,
     pub kind: WorkerKind,
-    /// Standard deviation of the perception noise on each vertex's saliency (saliency in [0, 1]).
+    /// Standard deviation of the perception noise on a vertex of mid saliency (0.5; saliency in
+    /// [0, 1]).
     pub noise: f32,
+    /// Weber's-law offset of the noise (module docs); `None`: the same noise at every saliency.
+    pub weber_offset: Option<f32>,
     /// Perceived differences below this are answered `same`.
     pub same_threshold: f32,
 }
@@ -109,9 +120,16 @@ pub fn answer_in(
     if !attentive {
         return random_answer(rng);
     }
-    let n = Normal::new(0.0f32, worker.noise.max(0.0)).expect("finite noise");
-    let pa = latent_a + n.sample(rng);
-    let pb = latent_b + n.sample(rng);
+    let sd = |l: f32| {
+        let weber = match worker.weber_offset {
+            Some(w) => (l.max(0.0) + w) / (0.5 + w),
+            None => 1.0,
+        };
+        (worker.noise * weber).max(0.0)
+    };
+    let n = Normal::new(0.0f32, 1.0).expect("unit normal");
+    let pa = latent_a + sd(latent_a) * n.sample(rng);
+    let pb = latent_b + sd(latent_b) * n.sample(rng);
     truth(pa, pb, worker.same_threshold)
 }
 
@@ -127,8 +145,12 @@ pub struct PopulationOptions {
     /// number). Default 0.095: with the controls catching 8 in 9 random HITs, about the paper's
     /// 8.6 % of HITs are rejected.
     pub careless_share: f64,
-    /// Perception noise of crowd workers, drawn uniformly in this range. Default 0.015 to 0.04.
+    /// Perception noise of crowd workers (at mid saliency), drawn uniformly in this range.
+    /// Default 0.015 to 0.04.
     pub noise: (f32, f32),
+    /// Weber's-law offset of every worker's noise (module docs). Default `Some(0.25)`; `None`
+    /// keeps the noise the same at every saliency (the data before this setting).
+    pub weber_offset: Option<f32>,
     /// `same` thresholds of crowd workers, uniformly in this range. Default 0.05 to 0.10: people
     /// say `same` rather than guess when two points look alike.
     pub same_threshold: (f32, f32),
@@ -147,6 +169,7 @@ impl Default for PopulationOptions {
             spammer_share: 0.15,
             careless_share: 0.095,
             noise: (0.015, 0.04),
+            weber_offset: Some(0.25),
             same_threshold: (0.05, 0.10),
             tool_users: 30,
             tool_noise: (0.01, 0.025),
@@ -190,6 +213,7 @@ pub fn recruit(options: &PopulationOptions, rng: &mut impl Rng) -> Vec<Worker> {
             id: format!("w{i:03}"),
             kind,
             noise: uniform(rng, options.noise),
+            weber_offset: options.weber_offset,
             same_threshold: uniform(rng, options.same_threshold),
         })
         .collect()
@@ -202,6 +226,7 @@ pub fn recruit_tool_users(options: &PopulationOptions, rng: &mut impl Rng) -> Ve
             id: format!("u{i:02}"),
             kind: WorkerKind::Diligent,
             noise: uniform(rng, options.tool_noise),
+            weber_offset: options.weber_offset,
             same_threshold: uniform(rng, options.tool_same_threshold),
         })
         .collect()
@@ -218,8 +243,38 @@ mod tests {
             id: "w".into(),
             kind,
             noise: 0.05,
+            weber_offset: Some(0.25),
             same_threshold: 0.06,
         }
+    }
+
+    #[test]
+    fn ties_are_answered_same_more_often_where_little_invites_the_hand() {
+        // Weber's law: sd 0.05 * 0.3 / 0.75 = 0.02 at latent 0.05, 0.05 * 1.2 / 0.75 = 0.08 at
+        // 0.95, so |N(0, sd sqrt 2)| < 0.06 has probability 0.966 and 0.40.
+        let mut rng = ChaCha8Rng::seed_from_u64(2);
+        let w = worker(WorkerKind::Diligent);
+        let n = 4000;
+        let same_at = |l: f32, rng: &mut ChaCha8Rng| {
+            (0..n)
+                .filter(|_| answer(&w, l, l, rng) == Answer::Same)
+                .count() as f64
+                / n as f64
+        };
+        let low = same_at(0.05, &mut rng);
+        let high = same_at(0.95, &mut rng);
+        assert!((low - 0.966).abs() < 0.02, "{low}");
+        assert!((high - 0.40).abs() < 0.04, "{high}");
+        // Without the offset the noise is the same everywhere.
+        let flat = Worker {
+            weber_offset: None,
+            ..w.clone()
+        };
+        let same = (0..n)
+            .filter(|_| answer(&flat, 0.05, 0.05, &mut rng) == Answer::Same)
+            .count() as f64
+            / n as f64;
+        assert!((same - 0.60).abs() < 0.04, "{same}");
     }
 
     #[test]
