@@ -102,6 +102,8 @@ data: build
 #   distance from the vertical axis) and a wider network (hidden 200,200,100,50) with 16 view
 #   pairs per comparison (5-fold error 12.1% -> 8.1% -> 7.0% -> 5.6%; real AUC 0.78 -> 0.96 ->
 #   1.00: Spot's head, not its hooves, highest, and every statue's head above its feet).
+# (These figures were measured on the data before the crowd's perception noise grew with
+# saliency; Table 1 on the present data is in the README.)
 # Grasp takes neither the up inputs nor the flat auto-up: with the up inputs the real YCB
 # screwdriver falls to 0.53 and the hammer to 0.64; the flat auto-up re-poses the generated
 # knives, shovels and watches and the screwdriver falls to 0.54.
