@@ -11,9 +11,11 @@
 //! are harder to call. With noise the same everywhere, careful workers answered `more` on a
 //! quarter of the pairs of two points of a microwave's bare housing, a coin flip nothing on the
 //! mesh predicts: the latent order itself then scored 10.8% wrong on the microwaves' answers,
-//! which the paper's Table 1 (1.1 to 4.3% for its models) rules out for its crowd. Careless workers click at
-//! random on HIT images, where they cannot tell control images from the rest, but pay attention
-//! on the qualification test, which is announced as a test; spammers click at random everywhere.
+//! which the paper's Table 1 (1.1 to 4.3% for its models) rules out for its crowd.
+//!
+//! Careless workers click at random on HIT images, where they cannot tell control images from
+//! the rest, but pay attention on the qualification test, which is announced as a test; spammers
+//! click at random everywhere.
 //! Other tools (issue 9's HIT ingest) reuse this module to answer real HIT files.
 
 use rand::{Rng, RngExt};
