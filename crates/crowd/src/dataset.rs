@@ -118,6 +118,10 @@ pub struct FamilyCounts {
     /// The latent order's own pairwise error on the family's `more` answers (see
     /// [`ModalityReport::latent_error_rate`]).
     pub latent_error_rate: f64,
+    /// Its numerator while answers are counted: `more` answers against the latent order count
+    /// 2, those on a latent tie 1.
+    #[serde(skip)]
+    latent_half_errors: usize,
 }
 
 /// What happened for one modality.
@@ -403,9 +407,6 @@ fn label_modality(
         families.entry(r.family).or_default().meshes += 1;
     }
     let (mut more, mut same, mut against) = (0, 0, 0);
-    // Latent error in half answers (ties count one half), in total and per family.
-    let mut latent_half_errors = 0usize;
-    let mut family_half_errors: BTreeMap<&'static str, usize> = BTreeMap::new();
     let mut push = |l: &Labelled, who: &Worker, source: &str| {
         let rec = &mut records[l.subject as usize];
         let (a, b, relation) = l.answer.to_pair(l.a, l.b);
@@ -416,7 +417,7 @@ fn label_modality(
             rankings::Relation::More => {
                 more += 1;
                 fam.more += 1;
-                let half = match lat[a as usize].partial_cmp(&lat[b as usize]) {
+                fam.latent_half_errors += match lat[a as usize].partial_cmp(&lat[b as usize]) {
                     Some(std::cmp::Ordering::Less) => {
                         against += 1;
                         2
@@ -424,8 +425,6 @@ fn label_modality(
                     Some(std::cmp::Ordering::Equal) => 1,
                     _ => 0,
                 };
-                latent_half_errors += half;
-                *family_half_errors.entry(rec.family).or_default() += half;
             }
             rankings::Relation::Same => {
                 same += 1;
@@ -450,10 +449,11 @@ fn label_modality(
     for l in &tool_answers {
         push(l, &tool_users[l.worker as usize], "tool");
     }
-    for (family, counts) in families.iter_mut() {
-        let half = family_half_errors.get(family).copied().unwrap_or(0);
-        counts.latent_error_rate = 0.5 * half as f64 / counts.more.max(1) as f64;
+    for counts in families.values_mut() {
+        counts.latent_error_rate =
+            0.5 * counts.latent_half_errors as f64 / counts.more.max(1) as f64;
     }
+    let latent_half_errors: usize = families.values().map(|f| f.latent_half_errors).sum();
     let files = list
         .into_iter()
         .flat_map(|b| {

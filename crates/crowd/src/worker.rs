@@ -19,7 +19,7 @@
 //! Other tools (issue 9's HIT ingest) reuse this module to answer real HIT files.
 
 use rand::{Rng, RngExt};
-use rand_distr::{Distribution, Normal};
+use rand_distr::StandardNormal;
 use serde::Serialize;
 
 /// How a worker behaves.
@@ -129,9 +129,8 @@ pub fn answer_in(
         };
         (worker.noise * weber).max(0.0)
     };
-    let n = Normal::new(0.0f32, 1.0).expect("unit normal");
-    let pa = latent_a + sd(latent_a) * n.sample(rng);
-    let pb = latent_b + sd(latent_b) * n.sample(rng);
+    let pa = latent_a + sd(latent_a) * rng.sample::<f32, _>(StandardNormal);
+    let pb = latent_b + sd(latent_b) * rng.sample::<f32, _>(StandardNormal);
     truth(pa, pb, worker.same_threshold)
 }
 
