@@ -24,6 +24,7 @@
 //! vertex indices are the canonical numbering (`meshio::canonical`). The library does no file
 //! I/O: readers take `impl Read`, writers `impl Write`.
 
+pub mod axes;
 pub mod blend;
 pub mod denormals;
 pub mod depth;

@@ -74,6 +74,15 @@ pub struct PatchOptions {
     /// augmentation draws, leave them unchanged (default false).
     #[serde(default, skip_serializing_if = "is_false")]
     pub up_inputs: bool,
+    /// Four more inputs after those (not in the paper): where the patch centre's surface point
+    /// lies in the frame of the mesh's principal axes ([`crate::axes`]): its signed offset from
+    /// the centroid along the widest axis and the size of that offset, in half extents along
+    /// it, its distance from that axis in the largest such distance, and the size of its
+    /// offset along the narrowest axis in half extents. Like the up inputs they do not depend on
+    /// the view; unlike them they do not depend on the pose either, so a tool lying on its side
+    /// (as scans lie) gets what it gets standing up (default false).
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub axis_inputs: bool,
 }
 
 fn one() -> f32 {
@@ -103,6 +112,7 @@ impl Default for PatchOptions {
             depth_gain: 1.0,
             position_inputs: false,
             up_inputs: false,
+            axis_inputs: false,
         }
     }
 }
@@ -120,6 +130,7 @@ impl PatchOptions {
             + self.context().map_or(0, |c| c.side() * c.side())
             + POSITION_INPUTS * usize::from(self.position_inputs)
             + UP_INPUTS * usize::from(self.up_inputs)
+            + AXIS_INPUTS * usize::from(self.axis_inputs)
     }
 
     /// The context level as plain patch options, if there is one.
@@ -325,6 +336,9 @@ pub const POSITION_INPUTS: usize = 3;
 /// Values [`PatchOptions::up_inputs`] adds.
 pub const UP_INPUTS: usize = 2;
 
+/// Values [`PatchOptions::axis_inputs`] adds.
+pub const AXIS_INPUTS: usize = 4;
+
 /// Extracts patches with fixed settings: the main level and, when set, the mid and context
 /// levels (see [`PatchOptions::mid_window_px`] and [`PatchOptions::context_window_px`]), then
 /// the position and up inputs, written one after the other.
@@ -338,6 +352,10 @@ pub struct Sampler {
     /// The mesh's up axis, `1 / its half extent` and `1 / depth unit` when the up inputs are
     /// on.
     up: Option<(Vec3, f32, f32)>,
+    /// The principal axes, the bounding-box centre's offset from the centroid along each
+    /// (mm), and `1 / ` the widest half extent, the radial extent and the narrowest half extent
+    /// when the axis inputs are on.
+    axes: Option<([Vec3; 3], [f32; 3], [f32; 3])>,
 }
 
 /// The mesh's up for [`PatchOptions::up_inputs`]: its direction (mesh coordinates) and the
@@ -347,6 +365,10 @@ pub struct Sampler {
 pub struct UpAxis {
     pub direction: Vec3,
     pub half_extent_mm: f32,
+    /// The mesh's principal axes (for [`PatchOptions::axis_inputs`]) and its bounding-box
+    /// centre, mm.
+    pub shape: crate::axes::ShapeAxes,
+    pub box_centre: Vec3,
 }
 
 impl UpAxis {
@@ -358,6 +380,8 @@ impl UpAxis {
         UpAxis {
             direction: d,
             half_extent_mm: (0.5 * (b.max - b.min).dot(d.abs())).max(0.0),
+            shape: crate::axes::shape_axes(mesh),
+            box_centre: b.center(),
         }
     }
 }
@@ -372,6 +396,9 @@ pub struct Grid {
     /// For the up inputs: millimetres per pixel, and the up's components along the camera's
     /// right, screen up and towards-the-viewer axes.
     up: [f32; 4],
+    /// For the axis inputs: each principal axis's components along the camera's right, screen
+    /// up and towards-the-viewer axes.
+    axes: [[f32; 3]; 3],
 }
 
 impl Sampler {
@@ -391,6 +418,20 @@ impl Sampler {
                 1.0 / up.half_extent_mm.max(1e-3 * depth_unit_mm),
                 1.0 / depth_unit_mm,
             )),
+            axes: options.axis_inputs.then(|| {
+                let a = &up.shape;
+                let off = up.box_centre - a.centroid;
+                let floor = 1e-3 * depth_unit_mm;
+                (
+                    a.directions,
+                    a.directions.map(|e| off.dot(e)),
+                    [
+                        1.0 / a.half_extents_mm[0].max(floor),
+                        1.0 / a.radial_mm.max(floor),
+                        1.0 / a.half_extents_mm[2].max(floor),
+                    ],
+                )
+            }),
         }
     }
 
@@ -399,6 +440,7 @@ impl Sampler {
             + self.coarse.iter().map(Level::inputs).sum::<usize>()
             + POSITION_INPUTS * usize::from(self.position.is_some())
             + UP_INPUTS * usize::from(self.up.is_some())
+            + AXIS_INPUTS * usize::from(self.axes.is_some())
     }
 
     /// The reference depth of a patch centred at pixel (x, y): the depth shown there, or
@@ -417,6 +459,7 @@ impl Sampler {
             main: self.main.grid(view),
             coarse: self.coarse.iter().map(|c| c.grid(view)).collect(),
             up: up_coefficients(view, self.up.map_or(Vec3::Z, |u| u.0)),
+            axes: axis_coefficients(view, self.axes.as_ref().map(|a| a.0)),
         }
     }
 
@@ -441,8 +484,13 @@ impl Sampler {
             n += POSITION_INPUTS;
         }
         if let Some((_, inv_h, inv)) = self.up {
-            let out = &mut out[n..n + UP_INPUTS];
-            up_position(grid.half, grid.up, x, y, z_ref, (inv_h, inv), out);
+            let o = &mut out[n..n + UP_INPUTS];
+            up_position(grid.half, grid.up, x, y, z_ref, (inv_h, inv), o);
+            n += UP_INPUTS;
+        }
+        if let Some((_, off, inv)) = &self.axes {
+            let o = &mut out[n..n + AXIS_INPUTS];
+            axis_position(grid.half, grid.up[0], &grid.axes, x, y, z_ref, off, inv, o);
         }
     }
 
@@ -471,6 +519,13 @@ impl Sampler {
                 (inv_h, inv),
                 &mut out[n..n + UP_INPUTS],
             );
+            n += UP_INPUTS;
+        }
+        if let Some((dirs, off, inv)) = &self.axes {
+            let c = axis_coefficients(view, Some(*dirs));
+            let mm = view.camera.mm_per_pixel();
+            let o = &mut out[n..n + AXIS_INPUTS];
+            axis_position(half, mm, &c, x, y, z_ref, off, inv, o);
         }
     }
 }
@@ -510,6 +565,42 @@ fn up_position(
     let dist2 = dx * dx + dy * dy + z_ref * z_ref;
     out[0] = (height * inv.0).clamp(-2.0, 2.0);
     out[1] = (dist2 - height * height).max(0.0).sqrt() * inv.1;
+}
+
+/// Each principal axis's components along a view's camera right, screen-up and eye axes.
+fn axis_coefficients(view: &DepthView, dirs: Option<[Vec3; 3]>) -> [[f32; 3]; 3] {
+    let c = &view.camera;
+    dirs.unwrap_or([Vec3::X, Vec3::Y, Vec3::Z])
+        .map(|e| [c.right.dot(e), c.up.dot(e), c.eye_dir.dot(e)])
+}
+
+/// The axis inputs of a patch centred at pixel (x, y) at depth `z_ref`: the surface point's
+/// offsets from the centroid along the principal axes are its offsets from the bounding-box
+/// centre (as in [`up_position`]) plus the box centre's, `off`; written as the signed and the
+/// absolute first offset over the first half extent, the distance from the first axis over
+/// the radial extent, and the absolute third offset over the third half extent (`inv` holds the
+/// three reciprocals). Clamped to [-2, 2] (a point seen past the mesh's extent is background).
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn axis_position(
+    half: (f32, f32),
+    mm_per_pixel: f32,
+    c: &[[f32; 3]; 3],
+    x: u32,
+    y: u32,
+    z_ref: f32,
+    off: &[f32; 3],
+    inv: &[f32; 3],
+    out: &mut [f32],
+) {
+    let dx = (x as f32 + 0.5 - half.0) * mm_per_pixel;
+    let dy = (half.1 - (y as f32 + 0.5)) * mm_per_pixel;
+    let t = [0, 1, 2].map(|k| dx * c[k][0] + dy * c[k][1] - z_ref * c[k][2] + off[k]);
+    let radial = (t[1] * t[1] + t[2] * t[2]).sqrt();
+    out[0] = (t[0] * inv[0]).clamp(-2.0, 2.0);
+    out[1] = (t[0].abs() * inv[0]).min(2.0);
+    out[2] = (radial * inv[1]).min(2.0);
+    out[3] = (t[2].abs() * inv[2]).min(2.0);
 }
 
 /// Half a view's image width and height, pixels.
@@ -776,6 +867,90 @@ mod tests {
         plain.extract_direct(&views[0], 150, 150, zr, &mut q);
         s.extract_direct(&views[0], 150, 150, zr, &mut out);
         assert_eq!(&out[..225], &q[..]);
+    }
+
+    #[test]
+    fn axis_inputs_give_each_surface_point_its_place_on_the_principal_axes_in_any_pose() {
+        // The handle mesh, stored as it is and turned over onto its side: wherever a vertex is
+        // seen, from any view, the axis inputs of its pixel are its own offsets in the frame of
+        // the mesh's principal axes, and the turned copy gives the same vertex the same values.
+        let base = crate::synthetic::handle_box(3, false).mesh;
+        let o = ViewOptions::default();
+        let p = PatchOptions {
+            up_inputs: true,
+            axis_inputs: true,
+            ..PatchOptions::default()
+        };
+        assert_eq!(p.inputs(), 225 + UP_INPUTS + AXIS_INPUTS);
+        let mut per_pose: Vec<Vec<Option<[f32; 4]>>> = Vec::new();
+        for turn in [
+            Quat::IDENTITY,
+            Quat::from_rotation_x(1.3) * Quat::from_rotation_z(0.4),
+        ] {
+            let mut m = base.clone();
+            for q in &mut m.positions {
+                *q = turn * *q;
+            }
+            let frame = Frame::new(&m, &o).unwrap();
+            let up = UpAxis::of(&m, Vec3::Z);
+            let a = up.shape;
+            let s = Sampler::new(&p, frame.depth_unit_mm, up);
+            let n = s.inputs();
+            let mut out = vec![0.0; n];
+            let mut seen: Vec<Option<[f32; 4]>> = vec![None; m.positions.len()];
+            let vp = viewpoints(&o.directions, Quat::from_rotation_z(0.7));
+            let views = render_views(&m, &frame, &vp);
+            for v in &views {
+                let g = s.grid(v);
+                let tol_mm = 2.0 * v.mm_per_pixel();
+                for (i, q) in v.screen.iter().enumerate().step_by(3) {
+                    let (x, y) = (q.x.floor() as u32, q.y.floor() as u32);
+                    let zb = &v.zbuffer;
+                    if x >= zb.width || y >= zb.height {
+                        continue;
+                    }
+                    let shown = zb.depth[zb.index(x, y)];
+                    if !(shown.is_finite() && (shown - q.z).abs() < 0.2 * tol_mm) {
+                        continue;
+                    }
+                    s.extract(&g, x, y, shown, &mut out);
+                    let d = m.positions[i] - a.centroid;
+                    let t = a.directions.map(|e| d.dot(e));
+                    let want = [
+                        t[0] / a.half_extents_mm[0],
+                        t[0].abs() / a.half_extents_mm[0],
+                        (t[1] * t[1] + t[2] * t[2]).sqrt() / a.radial_mm,
+                        t[2].abs() / a.half_extents_mm[2],
+                    ];
+                    let scale = [0, 0, 1, 2].map(|k| match k {
+                        0 => a.half_extents_mm[0],
+                        1 => a.radial_mm,
+                        _ => a.half_extents_mm[2],
+                    });
+                    for k in 0..4 {
+                        let got = out[n - AXIS_INPUTS + k];
+                        assert!(
+                            (got - want[k]).abs() < tol_mm / scale[k],
+                            "vertex {i}, input {k}: {got} against {}",
+                            want[k]
+                        );
+                    }
+                    seen[i] = Some(want);
+                }
+            }
+            assert!(seen.iter().flatten().count() > 100);
+            per_pose.push(seen);
+        }
+        let mut same = 0;
+        for (a, b) in per_pose[0].iter().zip(&per_pose[1]) {
+            if let (Some(a), Some(b)) = (a, b) {
+                for k in 0..4 {
+                    assert!((a[k] - b[k]).abs() < 1e-3, "{a:?} against {b:?}");
+                }
+                same += 1;
+            }
+        }
+        assert!(same > 50, "{same}");
     }
 
     #[test]

@@ -125,6 +125,11 @@ pub struct TrainSettings {
     /// vertical axis, the same from every view (needs `--pose auto-up` or `auto-up-flat`).
     #[arg(long)]
     pub up_inputs: bool,
+    /// Four more inputs: where the patch centre lies in the frame of the mesh's principal
+    /// axes (along the widest, signed and unsigned, from it, and along the narrowest), the same
+    /// from every view and in every pose.
+    #[arg(long)]
+    pub axis_inputs: bool,
     /// Hidden layer sizes, comma-separated (the input is the patch size, the output 1).
     #[arg(long, default_value = "100,100,50,20", value_name = "N,N,..")]
     pub hidden: String,
@@ -198,6 +203,7 @@ impl TrainSettings {
             depth_gain: a.depth_gain,
             position_inputs: a.position_inputs,
             up_inputs: a.up_inputs,
+            axis_inputs: a.axis_inputs,
             ..PatchOptions::default()
         };
         let mut sizes = vec![patch.inputs()];
