@@ -107,11 +107,19 @@ data: build
 # Grasp takes neither the up inputs nor the flat auto-up: with the up inputs the real YCB
 # screwdriver falls to 0.53 and the hammer to 0.64; the flat auto-up re-poses the generated
 # knives, shovels and watches and the screwdriver falls to 0.54.
+# Grasp and press take the axis inputs (each point's place in the frame of the mesh's principal
+# axes, the same in every pose, so the generated tools standing up and the scans lying down
+# agree; measured on the present data at C 1000, 100 passes): grasp 12.4% -> 11.1%, real AUC
+# 0.870 -> 0.932 (hammer 0.84 -> 1.00, screwdriver 0.65 -> 0.74); press 9.7% -> 7.0%
+# (microwave 21.4 -> 10.7), real AUC 0.974 -> 0.968 (alarm clock 0.949 -> 0.936). Touch does
+# not (5.4% -> 5.6%). Also tried for grasp with them: no position inputs 11.7%, 4 turns 11.4%,
+# margin 0.5 12.6%, hidden 150,150,75,30 10.8% (1.2x the time), the learning rate falling to a
+# tenth by the last pass 11.1%.
 TRAIN_FLAGS := --optimizer adam --lr 3e-4 --passes 200 --seed 1
 PROFILE_FLAGS := $(TRAIN_FLAGS) --pose auto-up
 CONTEXT_FLAGS := --context-window-px 300 --context-stride-px 20
-GRASP_FLAGS := $(PROFILE_FLAGS) --rotations 2 $(CONTEXT_FLAGS) --depth-gain 4 --position-inputs
-PRESS_FLAGS := $(TRAIN_FLAGS) --pose auto-up-flat --rotations 2 --depth-gain 4 --position-inputs --up-inputs --hidden 200,200,100,50
+GRASP_FLAGS := $(PROFILE_FLAGS) --rotations 2 $(CONTEXT_FLAGS) --depth-gain 4 --position-inputs --axis-inputs
+PRESS_FLAGS := $(TRAIN_FLAGS) --pose auto-up-flat --rotations 2 --depth-gain 4 --position-inputs --up-inputs --axis-inputs --hidden 200,200,100,50
 TOUCH_FLAGS := $(PROFILE_FLAGS) --rotations 6 $(CONTEXT_FLAGS) --up-inputs --hidden 200,200,100,50 --view-pairs 16
 profiles: build
 	@test -f data/grasp/rankings.jsonl || { echo "no data/: run make data first"; exit 2; }

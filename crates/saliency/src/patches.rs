@@ -360,7 +360,8 @@ pub struct Sampler {
 
 /// The mesh's up for [`PatchOptions::up_inputs`]: its direction (mesh coordinates) and the
 /// mesh's half extent along it (mm; the views look at the bounding-box centre, so heights
-/// measured from it run from minus to plus this).
+/// measured from it run from minus to plus this); beside it, for
+/// [`PatchOptions::axis_inputs`], the principal axes of its surface and that centre.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct UpAxis {
     pub direction: Vec3,
