@@ -35,16 +35,19 @@ pub struct ShapeAxes {
 /// The principal axes of `mesh`'s surface (the coordinate axes about its bounding-box centre
 /// when it has no area).
 pub fn shape_axes(mesh: &Mesh) -> ShapeAxes {
-    let p = |i: u32| mesh.positions[i as usize].as_dvec3();
+    let areas = mesh::normals::face_areas(mesh);
+    // Faces with area, as (area, corners).
+    let faces = || {
+        areas
+            .iter()
+            .enumerate()
+            .filter(|(_, w)| **w > 0.0 && w.is_finite())
+            .map(|(f, &w)| (w, mesh.triangle(f).map(|p| p.as_dvec3())))
+    };
     let mut area = 0.0f64;
     let mut first = DVec3::ZERO;
     let mut second = DMat3::ZERO;
-    for f in &mesh.faces {
-        let (a, b, c) = (p(f[0]), p(f[1]), p(f[2]));
-        let w = 0.5 * (b - a).cross(c - a).length();
-        if !(w > 0.0 && w.is_finite()) {
-            continue;
-        }
+    for (w, [a, b, c]) in faces() {
         let s = a + b + c;
         area += w;
         first += w / 3.0 * s;
@@ -67,14 +70,9 @@ pub fn shape_axes(mesh: &Mesh) -> ShapeAxes {
     order.sort_by(|&i, &j| values[j].total_cmp(&values[i]));
     let mut dirs = order.map(|k| vectors.col(k).normalize_or(DVec3::Z));
     // The third moment along the first direction (by triangle centroids, area-weighted).
-    let mut third = 0.0f64;
-    for f in &mesh.faces {
-        let (a, b, c) = (p(f[0]), p(f[1]), p(f[2]));
-        let w = 0.5 * (b - a).cross(c - a).length();
-        if w > 0.0 && w.is_finite() {
-            third += w * ((a + b + c) / 3.0 - mean).dot(dirs[0]).powi(3);
-        }
-    }
+    let third: f64 = faces()
+        .map(|(w, [a, b, c])| w * ((a + b + c) / 3.0 - mean).dot(dirs[0]).powi(3))
+        .sum();
     if third < 0.0 {
         dirs[0] = -dirs[0];
     }
@@ -117,7 +115,6 @@ fn symmetric_eigen(m: DMat3) -> ([f64; 3], DMat3) {
             }
             let theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
             let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
-            let t = if theta == 0.0 { 1.0 } else { t };
             let c = 1.0 / (t * t + 1.0).sqrt();
             let s = t * c;
             // a <- Jᵀ a J, with J the rotation in the (p, q) plane.

@@ -352,24 +352,21 @@ pub struct Sampler {
     /// The mesh's up axis, `1 / its half extent` and `1 / depth unit` when the up inputs are
     /// on.
     up: Option<(Vec3, f32, f32)>,
-    /// The principal axes, the bounding-box centre's offset from the centroid along each
-    /// (mm), and `1 / ` the widest half extent, the radial extent and the narrowest half extent
-    /// when the axis inputs are on.
-    axes: Option<([Vec3; 3], [f32; 3], [f32; 3])>,
+    /// The principal axes and `1 / ` the widest half extent, the radial extent and the
+    /// narrowest half extent when the axis inputs are on.
+    axes: Option<(crate::axes::ShapeAxes, [f32; 3])>,
 }
 
 /// The mesh's up for [`PatchOptions::up_inputs`]: its direction (mesh coordinates) and the
 /// mesh's half extent along it (mm; the views look at the bounding-box centre, so heights
 /// measured from it run from minus to plus this); beside it, for
-/// [`PatchOptions::axis_inputs`], the principal axes of its surface and that centre.
+/// [`PatchOptions::axis_inputs`], the principal axes of its surface.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct UpAxis {
     pub direction: Vec3,
     pub half_extent_mm: f32,
-    /// The mesh's principal axes (for [`PatchOptions::axis_inputs`]) and its bounding-box
-    /// centre, mm.
+    /// The mesh's principal axes (for [`PatchOptions::axis_inputs`]).
     pub shape: crate::axes::ShapeAxes,
-    pub box_centre: Vec3,
 }
 
 impl UpAxis {
@@ -382,7 +379,6 @@ impl UpAxis {
             direction: d,
             half_extent_mm: (0.5 * (b.max - b.min).dot(d.abs())).max(0.0),
             shape: crate::axes::shape_axes(mesh),
-            box_centre: b.center(),
         }
     }
 }
@@ -397,9 +393,8 @@ pub struct Grid {
     /// For the up inputs: millimetres per pixel, and the up's components along the camera's
     /// right, screen up and towards-the-viewer axes.
     up: [f32; 4],
-    /// For the axis inputs: each principal axis's components along the camera's right, screen
-    /// up and towards-the-viewer axes.
-    axes: [[f32; 3]; 3],
+    /// For the axis inputs: the view's camera (which takes a pixel and depth back to the mesh).
+    camera: raster::Camera,
 }
 
 impl Sampler {
@@ -420,12 +415,10 @@ impl Sampler {
                 1.0 / depth_unit_mm,
             )),
             axes: options.axis_inputs.then(|| {
-                let a = &up.shape;
-                let off = up.box_centre - a.centroid;
+                let a = up.shape;
                 let floor = 1e-3 * depth_unit_mm;
                 (
-                    a.directions,
-                    a.directions.map(|e| off.dot(e)),
+                    a,
                     [
                         1.0 / a.half_extents_mm[0].max(floor),
                         1.0 / a.radial_mm.max(floor),
@@ -460,7 +453,7 @@ impl Sampler {
             main: self.main.grid(view),
             coarse: self.coarse.iter().map(|c| c.grid(view)).collect(),
             up: up_coefficients(view, self.up.map_or(Vec3::Z, |u| u.0)),
-            axes: axis_coefficients(view, self.axes.as_ref().map(|a| a.0)),
+            camera: view.camera,
         }
     }
 
@@ -489,9 +482,9 @@ impl Sampler {
             up_position(grid.half, grid.up, x, y, z_ref, (inv_h, inv), o);
             n += UP_INPUTS;
         }
-        if let Some((_, off, inv)) = &self.axes {
+        if let Some((axes, inv)) = &self.axes {
             let o = &mut out[n..n + AXIS_INPUTS];
-            axis_position(grid.half, grid.up[0], &grid.axes, x, y, z_ref, off, inv, o);
+            axis_position(&grid.camera, axes, inv, x, y, z_ref, o);
         }
     }
 
@@ -522,11 +515,9 @@ impl Sampler {
             );
             n += UP_INPUTS;
         }
-        if let Some((dirs, off, inv)) = &self.axes {
-            let c = axis_coefficients(view, Some(*dirs));
-            let mm = view.camera.mm_per_pixel();
+        if let Some((axes, inv)) = &self.axes {
             let o = &mut out[n..n + AXIS_INPUTS];
-            axis_position(half, mm, &c, x, y, z_ref, off, inv, o);
+            axis_position(&view.camera, axes, inv, x, y, z_ref, o);
         }
     }
 }
@@ -568,35 +559,25 @@ fn up_position(
     out[1] = (dist2 - height * height).max(0.0).sqrt() * inv.1;
 }
 
-/// Each principal axis's components along a view's camera right, screen-up and eye axes.
-fn axis_coefficients(view: &DepthView, dirs: Option<[Vec3; 3]>) -> [[f32; 3]; 3] {
-    let c = &view.camera;
-    dirs.unwrap_or([Vec3::X, Vec3::Y, Vec3::Z])
-        .map(|e| [c.right.dot(e), c.up.dot(e), c.eye_dir.dot(e)])
-}
-
-/// The axis inputs of a patch centred at pixel (x, y) at depth `z_ref`: the surface point's
-/// offsets from the centroid along the principal axes are its offsets from the bounding-box
-/// centre (as in [`up_position`]) plus the box centre's, `off`; written as the signed and the
-/// absolute first offset over the first half extent, the distance from the first axis over
-/// the radial extent, and the absolute third offset over the third half extent (`inv` holds the
-/// three reciprocals). Clamped to [-2, 2] (a point seen past the mesh's extent is background).
-#[allow(clippy::too_many_arguments)]
+/// The axis inputs of a patch centred at pixel (x, y) at depth `z_ref`: the surface point
+/// there (the camera takes the pixel centre and depth back to the mesh) has offsets `t` from
+/// the centroid along the principal axes, written as the signed and the absolute first offset
+/// over the first half extent, the distance from the first axis over the radial extent, and
+/// the absolute third offset over the third half extent (`inv` holds the three reciprocals).
+/// Clamped to [-2, 2] (a point seen past the mesh's extent is background).
 #[inline]
 fn axis_position(
-    half: (f32, f32),
-    mm_per_pixel: f32,
-    c: &[[f32; 3]; 3],
+    camera: &raster::Camera,
+    axes: &crate::axes::ShapeAxes,
+    inv: &[f32; 3],
     x: u32,
     y: u32,
     z_ref: f32,
-    off: &[f32; 3],
-    inv: &[f32; 3],
     out: &mut [f32],
 ) {
-    let dx = (x as f32 + 0.5 - half.0) * mm_per_pixel;
-    let dy = (half.1 - (y as f32 + 0.5)) * mm_per_pixel;
-    let t = [0, 1, 2].map(|k| dx * c[k][0] + dy * c[k][1] - z_ref * c[k][2] + off[k]);
+    let p = camera.unproject(Vec3::new(x as f32 + 0.5, y as f32 + 0.5, z_ref));
+    let d = p - axes.centroid;
+    let t = axes.directions.map(|e| d.dot(e));
     let radial = (t[1] * t[1] + t[2] * t[2]).sqrt();
     out[0] = (t[0] * inv[0]).clamp(-2.0, 2.0);
     out[1] = (t[0].abs() * inv[0]).min(2.0);
@@ -801,6 +782,27 @@ mod tests {
         assert_eq!(&out[..225], &q[..]);
     }
 
+    /// Every `step`-th vertex that view `v` shows (the surface at its pixel is the vertex's own,
+    /// within a fifth of the inputs' tolerance of two pixels): (vertex, pixel x, y, depth shown).
+    fn visible_vertices(v: &DepthView, step: usize) -> Vec<(usize, u32, u32, f32)> {
+        let zb = &v.zbuffer;
+        let tol_mm = 2.0 * v.mm_per_pixel();
+        v.screen
+            .iter()
+            .enumerate()
+            .step_by(step)
+            .filter_map(|(i, q)| {
+                let (x, y) = (q.x.floor() as u32, q.y.floor() as u32);
+                if x >= zb.width || y >= zb.height {
+                    return None;
+                }
+                let shown = zb.depth[zb.index(x, y)];
+                (shown.is_finite() && (shown - q.z).abs() < 0.2 * tol_mm)
+                    .then_some((i, x, y, shown))
+            })
+            .collect()
+    }
+
     #[test]
     fn up_inputs_give_each_surface_point_its_height_and_axis_distance_from_every_view() {
         // A mesh with a handle, seen from the standard views and from views turned about up
@@ -830,17 +832,7 @@ mod tests {
             for v in &views {
                 let g = s.grid(v);
                 let tol_mm = 2.0 * v.mm_per_pixel();
-                for (i, q) in v.screen.iter().enumerate().step_by(5) {
-                    let (x, y) = (q.x.floor() as u32, q.y.floor() as u32);
-                    let zb = &v.zbuffer;
-                    if x >= zb.width || y >= zb.height {
-                        continue;
-                    }
-                    let shown = zb.depth[zb.index(x, y)];
-                    // Visible: the surface shown at its pixel is the vertex's own.
-                    if !(shown.is_finite() && (shown - q.z).abs() < 0.2 * tol_mm) {
-                        continue;
-                    }
+                for (i, x, y, shown) in visible_vertices(v, 5) {
                     s.extract(&g, x, y, shown, &mut out);
                     let d = m.positions[i] - frame.center;
                     let height = d.z / up.half_extent_mm;
@@ -904,16 +896,7 @@ mod tests {
             for v in &views {
                 let g = s.grid(v);
                 let tol_mm = 2.0 * v.mm_per_pixel();
-                for (i, q) in v.screen.iter().enumerate().step_by(3) {
-                    let (x, y) = (q.x.floor() as u32, q.y.floor() as u32);
-                    let zb = &v.zbuffer;
-                    if x >= zb.width || y >= zb.height {
-                        continue;
-                    }
-                    let shown = zb.depth[zb.index(x, y)];
-                    if !(shown.is_finite() && (shown - q.z).abs() < 0.2 * tol_mm) {
-                        continue;
-                    }
+                for (i, x, y, shown) in visible_vertices(v, 3) {
                     s.extract(&g, x, y, shown, &mut out);
                     let d = m.positions[i] - a.centroid;
                     let t = a.directions.map(|e| d.dot(e));
