@@ -321,7 +321,8 @@ pub fn compute_saliency_on(
         }
         AnyModel::Linear(m) => {
             let raw = m.score_mesh(mesh);
-            let blended = saliency::blend::blend_one_ring(mesh, &raw, &options.blend);
+            let blended =
+                saliency::blend::blend_one_ring(mesh, &raw, &options.blend.unwrap_or_default());
             let values = saliency::rank::map_to_unit(&blended, options.mapping);
             let n = raw.len();
             Ok(VertexSaliency {

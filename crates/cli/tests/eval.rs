@@ -81,6 +81,116 @@ const FAST: &[&str] = &[
     "1",
 ];
 
+/// With a blend radius the deep ranking is scored on the blended map of every mesh: the same
+/// held-out pairs are scored, the table says how, and a model trained with the radius carries
+/// it into `tactile saliency`, whose map it smooths.
+#[test]
+fn a_blend_radius_scores_the_blended_map_and_travels_in_the_model() {
+    let rankings = data().join("touch/rankings.jsonl");
+    let r = rankings.to_str().unwrap();
+    let mut totals = Vec::new();
+    for (name, extra) in [
+        ("plain", &[][..]),
+        ("blended", &["--blend-radius", "0.1"][..]),
+    ] {
+        let out_dir = data().join(format!("cv-{name}"));
+        let mut args = vec![
+            "eval",
+            r,
+            "--folds",
+            "2",
+            "--methods",
+            "deep",
+            "--split",
+            "comparison",
+            "--c-grid",
+            "1000",
+            "-o",
+            out_dir.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(FAST);
+        let md = ok(&tactile(&args));
+        assert_eq!(
+            md.contains("scored on its blended map (radius 0.1"),
+            name == "blended",
+            "{md}"
+        );
+        let results: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(out_dir.join("results.json")).unwrap()).unwrap();
+        let folds: Vec<(u64, f64)> = results["splits"][0]["results"][0]["folds"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|f| {
+                (
+                    f["test"]["total"].as_u64().unwrap(),
+                    f["test"]["wrong"].as_f64().unwrap(),
+                )
+            })
+            .collect();
+        assert!(
+            folds.iter().all(|&(t, w)| t > 0 && w <= t as f64),
+            "{folds:?}"
+        );
+        totals.push(folds.iter().map(|f| f.0).collect::<Vec<_>>());
+    }
+    assert_eq!(totals[0], totals[1]);
+    // Trained with the radius, the model file carries it, and saliency uses it.
+    let model = data().join("blended.model.json");
+    let mut args = vec![
+        "train",
+        r,
+        "-o",
+        model.to_str().unwrap(),
+        "--blend-radius",
+        "0.1",
+    ];
+    args.extend_from_slice(TRAIN_FAST);
+    ok(&tactile(&args));
+    let file: serde_json::Value = serde_json::from_slice(&std::fs::read(&model).unwrap()).unwrap();
+    assert_eq!(file["blend"]["radius"].as_f64().unwrap() as f32, 0.1);
+    let mesh = std::fs::read_dir(data().join("touch/meshes"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.extension().is_some_and(|e| e == "obj"))
+        .unwrap();
+    let m = mesh.to_str().unwrap();
+    let run = |extra: &[&str]| -> Vec<f64> {
+        let mut args = vec!["saliency", m, "--model", model.to_str().unwrap(), "-q"];
+        args.extend_from_slice(extra);
+        ok(&tactile(&args))
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').nth(3).unwrap().parse().unwrap())
+            .collect()
+    };
+    let own = run(&[]);
+    let paper = run(&["--blend-iterations", "2"]);
+    assert_eq!(own, run(&["--blend-radius", "0.1"]));
+    // The wider blend moves the map further from the unblended one than the paper's two passes.
+    let raw = run(&["--blend-iterations", "0"]);
+    let from_raw = |v: &[f64]| v.iter().zip(&raw).map(|(a, b)| (a - b).abs()).sum::<f64>();
+    assert!(
+        from_raw(&own) > from_raw(&paper) && from_raw(&paper) > 0.0,
+        "{} {}",
+        from_raw(&own),
+        from_raw(&paper)
+    );
+    // Both ways of saying how far at once is refused.
+    let out = tactile(&[
+        "saliency",
+        m,
+        "--model",
+        model.to_str().unwrap(),
+        "--blend-iterations",
+        "2",
+        "--blend-radius",
+        "0.1",
+    ]);
+    assert!(!out.status.success());
+}
+
 #[test]
 fn cross_validation_writes_both_tables_and_a_usable_ranksvm_model() {
     let rankings = data().join("touch/rankings.jsonl");

@@ -20,6 +20,8 @@ pub struct DeepRanker {
     /// paper's 7 x 5 inner fits per outer fold affordable); `None` uses `options`.
     pub search_options: Option<TrainOptions>,
     pool: PatchPool,
+    /// The meshes, for scoring blended maps.
+    meshes: Vec<mesh::Mesh>,
 }
 
 impl DeepRanker {
@@ -36,6 +38,7 @@ impl DeepRanker {
             options,
             search_options: None,
             pool,
+            meshes: meshes.to_vec(),
         })
     }
 
@@ -48,6 +51,9 @@ impl DeepRanker {
         let comps: Vec<Comparison> = train_pairs.iter().map(|p| to_comparison(p)).collect();
         let trained = train(&self.pool, &comps, options, &Silent).map_err(|e| e.to_string())?;
         let net = trained.network;
+        if let Some(blend) = options.blend {
+            return self.blended_scores(&net, options, blend, score);
+        }
         // Gather the rows of every vertex to score, run them through the network in one
         // batch per fixed-size chunk, and average per vertex.
         let mut rows: Vec<f32> = Vec::new();
@@ -82,6 +88,38 @@ impl DeepRanker {
                 (k, mean)
             })
             .collect();
+        Ok(Box::new(DeepScores(scores)))
+    }
+}
+
+impl DeepRanker {
+    /// Scores as the blended per-vertex map of every mesh `score` names.
+    fn blended_scores(
+        &self,
+        net: &saliency::network::Network<f32>,
+        options: &TrainOptions,
+        blend: saliency::blend::BlendOptions,
+        score: &[(u32, u32)],
+    ) -> Result<Box<dyn Scorer>, String> {
+        let mut model = saliency::Model::new("eval", net, &options.views, &options.patch, None);
+        model.blend = Some(blend);
+        let mut by_mesh: std::collections::BTreeMap<u32, Vec<u32>> = Default::default();
+        for &(m, v) in score {
+            by_mesh.entry(m).or_default().push(v);
+        }
+        let infer = saliency::InferOptions::default();
+        let mut scores = HashMap::with_capacity(score.len());
+        for (m, vertices) in by_mesh {
+            let mesh = self
+                .meshes
+                .get(m as usize)
+                .ok_or_else(|| format!("no mesh {m} to score"))?;
+            let s = saliency::vertex_saliency(mesh, &model, &infer, &Silent)
+                .map_err(|e| e.to_string())?;
+            for v in vertices {
+                scores.insert((m, v), s.values[v as usize]);
+            }
+        }
         Ok(Box::new(DeepScores(scores)))
     }
 }

@@ -4,6 +4,15 @@
 //! The paper gives no weights; here one iteration replaces each value by
 //! `(1 - w) * own + w * mean(neighbours)` with `w = neighbour_weight` (default 0.5), repeated
 //! `iterations` times (default 2). Vertices without neighbours keep their value.
+//!
+//! How far the blend reaches can instead be given as a distance, `radius`, a share of the
+//! mesh's bounding-box diagonal (so it means the same on a coarse and a fine mesh of one shape).
+//! One pass moves a value to a neighbour with weight `w`, as one step of a random walk that
+//! stays with probability `1 - w`; on a mesh of mean edge length `h` its spread grows by `w h²`
+//! (mean squared distance) per pass, so `k` passes spread a value over a root-mean-square
+//! distance `h √(k w)`. A radius `r` therefore takes `k = ⌈(r · diagonal / h)² / w⌉` passes (at
+//! most [`MAX_PASSES`]). The paper blends "with the neighbors"; how much is not said, so the
+//! radius is a setting, chosen for the shipped profiles by held-out error (README).
 
 use mesh::Mesh;
 use mesh::topology::{Edges, vertex_rings};
@@ -17,6 +26,43 @@ pub struct BlendOptions {
     pub iterations: u32,
     /// Weight of the neighbours' mean in each pass, in [0, 1].
     pub neighbour_weight: f32,
+    /// When set, the passes are those that spread a value over this root-mean-square distance,
+    /// as a share of the bounding-box diagonal (see the module documentation); `iterations`
+    /// is then not used.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius: Option<f32>,
+}
+
+/// The most passes a radius may take (a radius this wide has blurred every part into its
+/// neighbours long before).
+pub const MAX_PASSES: u32 = 4000;
+
+impl BlendOptions {
+    /// The passes these settings make on `mesh` (`iterations`, or those its radius takes).
+    pub fn passes(&self, mesh: &Mesh) -> u32 {
+        let Some(r) = self.radius else {
+            return self.iterations;
+        };
+        let w = self.neighbour_weight.clamp(0.0, 1.0) as f64;
+        if r.is_nan() || r <= 0.0 || w == 0.0 || mesh.faces.is_empty() {
+            return 0;
+        }
+        let p = &mesh.positions;
+        let (mut sum, mut n) = (0.0f64, 0usize);
+        for e in &Edges::build(&mesh.faces).edges {
+            if e[0] != e[1] {
+                sum += p[e[0] as usize].distance(p[e[1] as usize]) as f64;
+                n += 1;
+            }
+        }
+        let h = sum / n.max(1) as f64;
+        let diagonal = mesh::bounding_box(p).size().length() as f64;
+        if h.is_nan() || h <= 0.0 || !diagonal.is_finite() {
+            return 0;
+        }
+        let k = (r as f64 * diagonal / h).powi(2) / w;
+        k.ceil().min(MAX_PASSES as f64) as u32
+    }
 }
 
 impl Default for BlendOptions {
@@ -24,6 +70,7 @@ impl Default for BlendOptions {
         BlendOptions {
             iterations: 2,
             neighbour_weight: 0.5,
+            radius: None,
         }
     }
 }
@@ -31,13 +78,14 @@ impl Default for BlendOptions {
 /// Blends per-vertex `values` over the mesh's one-rings.
 pub fn blend_one_ring(mesh: &Mesh, values: &[f32], options: &BlendOptions) -> Vec<f32> {
     let mut cur = values.to_vec();
-    if options.iterations == 0 || values.is_empty() {
+    let passes = options.passes(mesh);
+    if passes == 0 || values.is_empty() {
         return cur;
     }
     let rings = vertex_rings(mesh.positions.len(), &Edges::build(&mesh.faces));
     let w = options.neighbour_weight.clamp(0.0, 1.0) as f64;
     let mut next = vec![0.0f32; cur.len()];
-    for _ in 0..options.iterations {
+    for _ in 0..passes {
         next.par_iter_mut().enumerate().for_each(|(v, out)| {
             let ring = rings.row(v);
             *out = if ring.is_empty() {
@@ -77,5 +125,52 @@ mod tests {
             ..BlendOptions::default()
         };
         assert_eq!(blend_one_ring(&m, &v, &o), v);
+    }
+
+    /// A radius spreads a point's value over that root-mean-square distance, on a coarse and a
+    /// fine mesh of one shape alike (with edges a quarter as long, the fine mesh takes about 16
+    /// times the passes; a fixed pass count would reach a quarter as far).
+    #[test]
+    fn a_radius_spreads_a_value_as_far_on_a_fine_mesh_as_on_a_coarse_one() {
+        let radius = 0.1f32;
+        let options = BlendOptions {
+            radius: Some(radius),
+            ..BlendOptions::default()
+        };
+        let mut spreads = Vec::new();
+        let mut passes = Vec::new();
+        for levels in [3, 5] {
+            let m = testmeshes::icosphere(glam::Vec3::ZERO, 10.0, levels);
+            let diagonal = mesh::bounding_box(&m.positions).size().length();
+            let mut v = vec![0.0f32; m.positions.len()];
+            v[0] = 1.0;
+            let b = blend_one_ring(&m, &v, &options);
+            let (mut mass, mut second) = (0.0f64, 0.0f64);
+            for (p, &x) in m.positions.iter().zip(&b) {
+                mass += x as f64;
+                second += x as f64 * p.distance_squared(m.positions[0]) as f64;
+            }
+            let rms = (second / mass).sqrt() / diagonal as f64;
+            assert!(
+                (rms - radius as f64).abs() < 0.15 * radius as f64,
+                "level {levels}: spread {rms:.4} of the diagonal, asked {radius}"
+            );
+            spreads.push(rms);
+            passes.push(options.passes(&m));
+        }
+        let ratio = passes[1] as f64 / passes[0] as f64;
+        assert!((12.0..20.0).contains(&ratio), "passes {passes:?}");
+        assert!(
+            (spreads[0] - spreads[1]).abs() < 0.05 * radius as f64,
+            "{spreads:?}"
+        );
+        // No radius: the pass count; a zero radius: no blending.
+        let m = testmeshes::icosphere(glam::Vec3::ZERO, 10.0, 2);
+        assert_eq!(BlendOptions::default().passes(&m), 2);
+        let zero = BlendOptions {
+            radius: Some(0.0),
+            ..BlendOptions::default()
+        };
+        assert_eq!(zero.passes(&m), 0);
     }
 }

@@ -9,7 +9,8 @@
 //! 4. run the network on all patches, in fixed-size chunks spread over the cores;
 //! 5. per vertex, the mean of h(x) over its views ("raw"), and a confidence from the spread of
 //!    the per-view values and the number of views (beyond the paper; its section 8 asks for one);
-//! 6. blend with the one-ring (`blend`) and map to [0, 1] keeping the order (`rank`).
+//! 6. blend with the one-ring (`blend`: the options' blending, else the model's, else the paper's two
+//!    passes) and map to [0, 1] keeping the order (`rank`).
 //!
 //! Confidence: `(1 - 2 * sd) * min(1, (visible + 0.25 * fallback) / confident_views)`, where `sd`
 //! is the standard deviation of the per-view values (at most 0.5 for values in [0, 1]), `visible`
@@ -36,7 +37,9 @@ use serde::{Deserialize, Serialize};
 /// Inference settings (the view and patch settings come from the model).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct InferOptions {
-    pub blend: BlendOptions,
+    /// `None` (the default): the model's own blending, or [`BlendOptions::default`] when its
+    /// file names none.
+    pub blend: Option<BlendOptions>,
     pub mapping: Mapping,
     /// Views a vertex must be seen in for full confidence (default 3).
     pub confident_views: u32,
@@ -48,7 +51,7 @@ pub struct InferOptions {
 impl Default for InferOptions {
     fn default() -> InferOptions {
         InferOptions {
-            blend: BlendOptions::default(),
+            blend: None,
             mapping: Mapping::default(),
             confident_views: 3,
             up: None,
@@ -149,7 +152,8 @@ pub fn vertex_saliency(
             }
         }
     }
-    let blended = blend_one_ring(mesh, &raw, &options.blend);
+    let blend = options.blend.or(model.blend).unwrap_or_default();
+    let blended = blend_one_ring(mesh, &raw, &blend);
     let values = map_to_unit(&blended, options.mapping);
     Ok(VertexSaliency {
         values,
@@ -355,10 +359,10 @@ mod tests {
         let t = handle_box(4, true);
         let m = model(2);
         let opts = InferOptions {
-            blend: BlendOptions {
+            blend: Some(BlendOptions {
                 iterations: 0,
                 ..BlendOptions::default()
-            },
+            }),
             ..InferOptions::default()
         };
         let r = vertex_saliency(&t.mesh, &m, &opts, &Silent).unwrap();
@@ -425,6 +429,48 @@ mod tests {
         let mean = |v: &[f32]| v.iter().sum::<f32>() / v.len() as f32;
         assert!(hidden.iter().all(|&c| c <= 0.25 + 1e-6));
         assert!(mean(&seen_by_many) > mean(&hidden));
+    }
+
+    /// Inference blends as the model file says unless the options say otherwise.
+    #[test]
+    fn the_models_blending_is_used_unless_the_options_name_one() {
+        let t = handle_box(5, true);
+        let mut m = model(3);
+        let wide = BlendOptions {
+            radius: Some(0.1),
+            ..BlendOptions::default()
+        };
+        let with = |blend| InferOptions {
+            blend,
+            ..InferOptions::default()
+        };
+        let paper = vertex_saliency(&t.mesh, &m, &InferOptions::default(), &Silent).unwrap();
+        let explicit = vertex_saliency(&t.mesh, &m, &with(Some(wide)), &Silent).unwrap();
+        assert_eq!(
+            paper,
+            vertex_saliency(&t.mesh, &m, &with(Some(BlendOptions::default())), &Silent).unwrap()
+        );
+        assert_ne!(paper.values, explicit.values);
+        m.blend = Some(wide);
+        let own = vertex_saliency(&t.mesh, &m, &InferOptions::default(), &Silent).unwrap();
+        assert_eq!(own, explicit);
+        let off = BlendOptions {
+            iterations: 0,
+            ..BlendOptions::default()
+        };
+        let raw = vertex_saliency(&t.mesh, &m, &with(Some(off)), &Silent).unwrap();
+        assert_eq!(raw.raw, own.raw);
+        assert_ne!(raw.values, own.values);
+        // The wider blend is smoother: a smaller mean jump across edges.
+        let edges = mesh::topology::Edges::build(&t.mesh.faces);
+        let jump = |v: &[f32]| {
+            edges
+                .edges
+                .iter()
+                .map(|e| (v[e[0] as usize] - v[e[1] as usize]).abs() as f64)
+                .sum::<f64>()
+        };
+        assert!(jump(&own.values) < jump(&paper.values));
     }
 
     #[test]

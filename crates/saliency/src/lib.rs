@@ -151,11 +151,13 @@ pub fn pack_model(
         loss_per_pass: trained.loss_per_pass.clone(),
         error_per_pass: trained.error_per_pass.clone(),
     };
-    Model::new(
+    let mut model = Model::new(
         &source.modality,
         &trained.network,
         &options.views,
         &options.patch,
         Some(info),
-    )
+    );
+    model.blend = options.blend;
+    model
 }

@@ -14,16 +14,22 @@
 //!             "scale": {"mode": "fit", "margin": 0.05},
 //!             "visibility_tolerance_px": 1.5, "fallback_views": 3},
 //!   "patch": {"window_px": 75, "stride_px": 5, "background": 2.0},
+//!   "blend": {"iterations": 2, "neighbour_weight": 0.5, "radius": 0.08},
 //!   "training": {"rankings_sha256": "...", "passes": 100, "seed": 1, "final_loss": 12.5,
 //!                "loss_per_pass": [...], ...}
 //! }
 //! ```
+//!
+//! `blend` (optional) is the blending the model is meant to be used with (chosen with it, by
+//! held-out error; `tactile train --blend-radius`): inference uses it unless told otherwise, and
+//! the paper's two one-ring passes where a file has none.
 //!
 //! Reading checks the format name and version first (so a file from a future version says so
 //! instead of failing on a missing field), then the network's shape against its sizes and the
 //! patch size, and that every weight is finite. Nothing time-dependent is stored, so the same
 //! training run writes the same bytes.
 
+use crate::blend::BlendOptions;
 use crate::network::{Layer, Network};
 use crate::patches::PatchOptions;
 use crate::train::Optimizer;
@@ -115,6 +121,9 @@ pub struct Model {
     pub network: NetworkSpec,
     pub views: ViewOptions,
     pub patch: PatchOptions,
+    /// The blending inference uses unless told otherwise (absent: [`BlendOptions::default`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub blend: Option<BlendOptions>,
     pub training: Option<TrainingInfo>,
 }
 
@@ -140,6 +149,7 @@ impl Model {
             },
             views: views.clone(),
             patch: *patch,
+            blend: None,
             training,
         }
     }
@@ -296,6 +306,23 @@ mod tests {
         }
         assert_eq!(back, m);
         assert_eq!(back.to_bytes(), bytes);
+    }
+
+    /// A model's blending travels with it; a file without one reads as none and keeps its bytes.
+    #[test]
+    fn the_blending_round_trips_and_files_without_it_keep_their_bytes() {
+        let plain = model();
+        let bytes = plain.to_bytes();
+        assert!(!String::from_utf8_lossy(&bytes).contains("\"blend\""));
+        assert_eq!(Model::from_bytes(&bytes).unwrap().blend, None);
+        let mut blended = model();
+        blended.blend = Some(BlendOptions {
+            radius: Some(0.1),
+            ..BlendOptions::default()
+        });
+        let back = Model::from_bytes(&blended.to_bytes()).unwrap();
+        assert_eq!(back.blend, blended.blend);
+        assert_eq!(back.to_bytes(), blended.to_bytes());
     }
 
     #[test]

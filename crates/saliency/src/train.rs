@@ -118,6 +118,9 @@ pub struct TrainOptions {
     /// (`view_pairs` are drawn from all view sets); rendering and pool memory grow with it.
     pub rotations: u32,
     pub seed: u64,
+    /// The blending recorded in the model file for inference (default `None`: the paper's two
+    /// one-ring passes); training itself does not use it, evaluation scores the blended map.
+    pub blend: Option<crate::blend::BlendOptions>,
 }
 
 impl Default for TrainOptions {
@@ -137,6 +140,7 @@ impl Default for TrainOptions {
             view_pairs: 8,
             rotations: 2,
             seed: 1,
+            blend: None,
         }
     }
 }
@@ -162,6 +166,13 @@ impl TrainOptions {
                 self.patch.side(),
                 self.patch.side(),
                 self.patch.inputs()
+            ));
+        }
+        if let Some(r) = self.blend.and_then(|b| b.radius)
+            && !(r >= 0.0 && r.is_finite())
+        {
+            return bad(format!(
+                "blend radius {r}: give a share of the bounding-box diagonal, 0 or more (0.08 is 8%)"
             ));
         }
         if !(self.final_lr_fraction > 0.0 && self.final_lr_fraction <= 1.0) {

@@ -237,6 +237,9 @@ fn run_cv(rankings: &Path, folds: usize, args: &Args, ui: &Ui) -> Result<()> {
                 let mut search = train_options.clone();
                 search.passes = args.search_passes.max(1);
                 search.view_pairs = args.search_view_pairs.max(1);
+                // The inner search scores the labelled vertices alone (blending needs every
+                // vertex of every mesh run through the network, for each of its many fits).
+                search.blend = None;
                 r.search_options = Some(search);
                 deep = Some(r);
             }
@@ -264,6 +267,16 @@ fn run_cv(rankings: &Path, folds: usize, args: &Args, ui: &Ui) -> Result<()> {
         args.c_grid,
         args.inner_folds
     );
+    if let Some(r) = train_options.blend.and_then(|b| b.radius)
+        && deep.is_some()
+    {
+        markdown.insert_str(
+            markdown.trim_end().len(),
+            &format!(
+                "; the deep ranking scored on its blended map (radius {r} of the bounding-box diagonal; the inner search on the vertices alone)"
+            ),
+        );
+    }
     // Every (split, method) cross-validation runs side by side under one progress stage: their
     // fits are independent, and whole fits on the cores use them better than one fit at a time
     // (see eval::cv). RankSVM comes first in each table: the paper's column order.

@@ -35,12 +35,18 @@ pub struct Args {
     /// saliency and confidence properties and jet colours) or .json. CSV on stdout without -o.
     #[arg(short, long, value_name = "FILE")]
     pub output: Option<PathBuf>,
-    /// One-ring blending passes (paper section 5).
-    #[arg(long, default_value_t = 2)]
-    pub blend_iterations: u32,
-    /// Weight of the neighbours' mean in each blending pass, in [0, 1].
-    #[arg(long, default_value_t = 0.5)]
-    pub blend_weight: f32,
+    /// One-ring blending passes (paper section 5) [default: the model's blending, else 2].
+    #[arg(long, value_name = "N", conflicts_with = "blend_radius")]
+    pub blend_iterations: Option<u32>,
+    /// Weight of the neighbours' mean in each blending pass, in [0, 1] [default: the model's,
+    /// else 0.5].
+    #[arg(long, value_name = "W")]
+    pub blend_weight: Option<f32>,
+    /// Blend over this root-mean-square distance instead of a number of passes, as a share of
+    /// the bounding-box diagonal (the passes follow from the mesh's mean edge length)
+    /// [default: the model's blending].
+    #[arg(long, value_name = "SHARE")]
+    pub blend_radius: Option<f32>,
     /// How values are mapped to [0, 1] (both keep the order).
     #[arg(long, value_enum, default_value_t = MappingArg::Minmax)]
     pub mapping: MappingArg,
@@ -76,19 +82,44 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
             }
         },
     };
-    if !(0.0..=1.0).contains(&args.blend_weight) {
+    if let Some(w) = args.blend_weight
+        && !(0.0..=1.0).contains(&w)
+    {
         return Err(bad_input(format!(
-            "--blend-weight {}: give a number in [0, 1]",
-            args.blend_weight
+            "--blend-weight {w}: give a number in [0, 1]"
+        )));
+    }
+    if let Some(r) = args.blend_radius
+        && !(r >= 0.0 && r.is_finite())
+    {
+        return Err(bad_input(format!(
+            "--blend-radius {r}: give a share of the bounding-box diagonal, 0 or more (0.08 is 8%)"
         )));
     }
     let (model, model_path) = load_model(&args.model)?;
     let input = load_mesh(&args.mesh, args.units.units, ui)?;
-    let options = InferOptions {
-        blend: BlendOptions {
-            iterations: args.blend_iterations,
-            neighbour_weight: args.blend_weight,
+    // Any blending flag replaces the model's blending; the others keep their defaults.
+    let own = match &model {
+        AnyModel::Deep(m) => m.blend,
+        AnyModel::Linear(_) => None,
+    }
+    .unwrap_or_default();
+    let blend = (args.blend_iterations.is_some()
+        || args.blend_weight.is_some()
+        || args.blend_radius.is_some())
+    .then(|| BlendOptions {
+        iterations: args
+            .blend_iterations
+            .unwrap_or(BlendOptions::default().iterations),
+        neighbour_weight: args.blend_weight.unwrap_or(own.neighbour_weight),
+        radius: if args.blend_iterations.is_some() {
+            None
+        } else {
+            args.blend_radius.or(own.radius)
         },
+    });
+    let options = InferOptions {
+        blend,
         mapping: match args.mapping {
             MappingArg::Minmax => Mapping::MinMax,
             MappingArg::Rank => Mapping::Rank,

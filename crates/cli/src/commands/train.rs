@@ -8,6 +8,7 @@ use crate::rankings_input::{LoadedRankings, load_rankings};
 use crate::ui::Ui;
 use anyhow::{Context, Result};
 use clap::ValueEnum;
+use saliency::blend::BlendOptions;
 use saliency::loss::LossOptions;
 use saliency::patches::PatchOptions;
 use saliency::train::{build_pool, first_pass_pairs, train};
@@ -133,6 +134,13 @@ pub struct TrainSettings {
     /// Hidden layer sizes, comma-separated (the input is the patch size, the output 1).
     #[arg(long, default_value = "100,100,50,20", value_name = "N,N,..")]
     pub hidden: String,
+    /// The blending the model is to be used with, recorded in its file: one-ring passes that
+    /// spread each value over this root-mean-square distance, a share of the bounding-box
+    /// diagonal (paper section 5 blends "with the neighbors" and says no more). `tactile eval`
+    /// then scores the blended map, over every vertex of each mesh [default: none, the paper's
+    /// two one-ring passes, and eval scores the vertices alone].
+    #[arg(long, value_name = "SHARE")]
+    pub blend_radius: Option<f32>,
 }
 
 #[derive(clap::Args, Debug)]
@@ -261,6 +269,10 @@ impl TrainSettings {
             view_pairs: a.view_pairs,
             rotations: a.rotations,
             seed: a.seed,
+            blend: a.blend_radius.map(|r| BlendOptions {
+                radius: Some(r),
+                ..BlendOptions::default()
+            }),
             ..TrainOptions::default()
         };
         o.validate().map_err(|e| bad_input(e.to_string()))?;
