@@ -241,6 +241,21 @@ impl LoadedModel {
                     m.patch.stride_px
                 ),
             ),
+            (
+                "blending".into(),
+                match m.blend {
+                    Some(b) if b.radius.is_some() => format!(
+                        "one-ring passes spreading each value over {}% of the bounding-box diagonal (weight {})",
+                        (1000.0 * b.radius.unwrap_or(0.0)).round() / 10.0,
+                        b.neighbour_weight
+                    ),
+                    Some(b) => format!(
+                        "{} one-ring passes (weight {})",
+                        b.iterations, b.neighbour_weight
+                    ),
+                    None => "2 one-ring passes (weight 0.5; the model file names none)".into(),
+                },
+            ),
         ];
         let training_data = m.training.as_ref().map(|t| {
             extra.push((

@@ -266,6 +266,10 @@ fn print_with_a_model_matches_print_with_that_models_saliency_and_writes_a_repor
         "training data counts shown"
     );
     assert!(html.contains("mlp 25-16-8-1"), "model kind shown");
+    assert!(
+        html.contains("2 one-ring passes (weight 0.5; the model file names none)"),
+        "the blending shown"
+    );
     assert!(html.contains("grasp saliency"));
     assert!(
         !html.contains("No confidence values"),
