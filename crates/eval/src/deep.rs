@@ -90,9 +90,7 @@ impl DeepRanker {
             .collect();
         Ok(Box::new(DeepScores(scores)))
     }
-}
 
-impl DeepRanker {
     /// Scores as the blended per-vertex map of every mesh `score` names.
     fn blended_scores(
         &self,

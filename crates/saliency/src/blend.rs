@@ -40,6 +40,14 @@ pub const MAX_PASSES: u32 = 4000;
 impl BlendOptions {
     /// The passes these settings make on `mesh` (`iterations`, or those its radius takes).
     pub fn passes(&self, mesh: &Mesh) -> u32 {
+        if self.radius.is_none() {
+            return self.iterations;
+        }
+        self.passes_over(mesh, &Edges::build(&mesh.faces))
+    }
+
+    /// [`BlendOptions::passes`] with the mesh's edge table at hand.
+    fn passes_over(&self, mesh: &Mesh, edges: &Edges) -> u32 {
         let Some(r) = self.radius else {
             return self.iterations;
         };
@@ -49,7 +57,7 @@ impl BlendOptions {
         }
         let p = &mesh.positions;
         let (mut sum, mut n) = (0.0f64, 0usize);
-        for e in &Edges::build(&mesh.faces).edges {
+        for e in &edges.edges {
             if e[0] != e[1] {
                 sum += p[e[0] as usize].distance(p[e[1] as usize]) as f64;
                 n += 1;
@@ -78,11 +86,15 @@ impl Default for BlendOptions {
 /// Blends per-vertex `values` over the mesh's one-rings.
 pub fn blend_one_ring(mesh: &Mesh, values: &[f32], options: &BlendOptions) -> Vec<f32> {
     let mut cur = values.to_vec();
-    let passes = options.passes(mesh);
-    if passes == 0 || values.is_empty() {
+    if values.is_empty() || (options.radius.is_none() && options.iterations == 0) {
         return cur;
     }
-    let rings = vertex_rings(mesh.positions.len(), &Edges::build(&mesh.faces));
+    let edges = Edges::build(&mesh.faces);
+    let passes = options.passes_over(mesh, &edges);
+    if passes == 0 {
+        return cur;
+    }
+    let rings = vertex_rings(mesh.positions.len(), &edges);
     let w = options.neighbour_weight.clamp(0.0, 1.0) as f64;
     let mut next = vec![0.0f32; cur.len()];
     for _ in 0..passes {
