@@ -81,8 +81,10 @@ data: build
 
 # Trains the default grasp, press and touch profiles from data/ (bit-for-bit reproducible: the
 # data and the training are deterministic for their seeds). Settings beyond the paper's: Adam
-# at 3e-4 for 200 passes (100 for grasp, below; the paper's descent at 1e-4 learns far slower on this data), meshes
-# put with their up on screen up (auto-up), and random turns about up per mesh. Chosen by the
+# at 3e-4 for 200 passes (100 for grasp, below; the paper's descent at 1e-4 learns far slower
+# on this data), meshes put with their up on screen up (auto-up), and random turns about up per
+# mesh, all three through the same wider network with 16 view pairs per comparison
+# (NETWORK_FLAGS; the paper prints only the first layer's size). Chosen by the
 # 5-fold error on the generated data and by the shared real meshes (`make real-check`: does a
 # person's high region score above their low one), since the generated data cannot show how
 # real scans differ:
@@ -130,15 +132,17 @@ data: build
 # 26.2 -> 10.3, the hammer 5.0 -> 1.0; the wider network alone 8.1%, the 16 view pairs alone
 # 7.1%), real AUC 0.997 -> 0.997 (the screwdriver 0.983 -> 0.997). At 200 passes the same
 # network fits the generated tools' ends too well: the real screwdriver's rounded end came out
-# below its shaft (AUC 0.58). Also tried: a facing input (the surface normal along up) 6.2%.
+# below its shaft (AUC 0.58). Also tried: a facing input (the surface normal along up), 6.2%
+# held out against 5.7% without.
 # Press takes the 16 view pairs too: held out 7.8% -> 4.2% (383 pairs), Table 1 6.3% -> 6.3% by
 # comparison and 9.7% -> 9.2% by mesh, real AUC 0.966 -> 0.970.
 TRAIN_FLAGS := --optimizer adam --lr 3e-4 --seed 1
 PROFILE_FLAGS := $(TRAIN_FLAGS) --pose auto-up
 CONTEXT_FLAGS := --context-window-px 300 --context-stride-px 20
-GRASP_FLAGS := $(PROFILE_FLAGS) --passes 100 --rotations 2 $(CONTEXT_FLAGS) --depth-gain 4 --position-inputs --axis-inputs --hidden 200,200,100,50 --view-pairs 16 --blend-radius 0.15
-PRESS_FLAGS := $(TRAIN_FLAGS) --passes 200 --pose auto-up-flat --rotations 2 --depth-gain 4 --position-inputs --up-inputs --axis-inputs --hidden 200,200,100,50 --view-pairs 16 --blend-radius 0.1
-TOUCH_FLAGS := $(PROFILE_FLAGS) --passes 200 --rotations 6 $(CONTEXT_FLAGS) --up-inputs --hidden 200,200,100,50 --view-pairs 16
+NETWORK_FLAGS := --hidden 200,200,100,50 --view-pairs 16
+GRASP_FLAGS := $(PROFILE_FLAGS) $(NETWORK_FLAGS) --passes 100 --rotations 2 $(CONTEXT_FLAGS) --depth-gain 4 --position-inputs --axis-inputs --blend-radius 0.15
+PRESS_FLAGS := $(TRAIN_FLAGS) $(NETWORK_FLAGS) --passes 200 --pose auto-up-flat --rotations 2 --depth-gain 4 --position-inputs --up-inputs --axis-inputs --blend-radius 0.1
+TOUCH_FLAGS := $(PROFILE_FLAGS) $(NETWORK_FLAGS) --passes 200 --rotations 6 $(CONTEXT_FLAGS) --up-inputs
 profiles: build
 	@test -f data/grasp/rankings.jsonl || { echo "no data/: run make data first"; exit 2; }
 	$(TACTILE) train data/grasp/rankings.jsonl -o profiles/grasp.model.json $(GRASP_FLAGS)
