@@ -133,7 +133,7 @@ data: build
 # 7.1%), real AUC 0.997 -> 0.997 (the screwdriver 0.983 -> 0.997). At 200 passes the same
 # network fits the generated tools' ends too well: the real screwdriver's rounded end came out
 # below its shaft (AUC 0.58). Also tried: a facing input (the surface normal along up), 6.2%
-# held out against 5.7% without.
+# held out against 5.7% without (one seed each: the seeds alone move it 5.7-6.6%, README).
 # Press takes the 16 view pairs too: held out 7.8% -> 4.2% (383 pairs), Table 1 6.3% -> 6.3% by
 # comparison and 9.7% -> 9.2% by mesh, real AUC 0.966 -> 0.970.
 TRAIN_FLAGS := --optimizer adam --lr 3e-4 --seed 1
