@@ -13,7 +13,7 @@ OUT ?= out
 APT_PACKAGES := prusa-slicer admesh librsvg2-bin chromium chromium-driver blender python3-numpy xvfb nodejs
 PIP_PACKAGES := lib3mf
 
-.PHONY: all build demo test test-deps bench bench-peers lint data profiles figures real-check clean
+.PHONY: all build demo test test-deps bench bench-peers lint data profiles held-out figures real-check clean
 
 all: build
 
@@ -148,6 +148,18 @@ profiles: build
 	$(TACTILE) train data/grasp/rankings.jsonl -o profiles/grasp.model.json $(GRASP_FLAGS)
 	$(TACTILE) train data/press/rankings.jsonl -o profiles/press.model.json $(PRESS_FLAGS)
 	$(TACTILE) train data/touch/rankings.jsonl -o profiles/touch.model.json $(TOUCH_FLAGS)
+
+# The held-out fifth the profiles' settings were chosen on (bench/held_out.py): a profile's flags
+# trained on 80% of its comparisons (split seed 7) for each of SEEDS, the other 20% scored per
+# family. FLAGS=... replaces the profile's flags (an experiment); `make data` first.
+MODALITY ?= grasp
+SEEDS ?= 1,2
+HELD_OUT_FLAGS_grasp := $(GRASP_FLAGS)
+HELD_OUT_FLAGS_press := $(PRESS_FLAGS)
+HELD_OUT_FLAGS_touch := $(TOUCH_FLAGS)
+FLAGS ?= $(HELD_OUT_FLAGS_$(MODALITY))
+held-out: build
+	python3 bench/held_out.py --tactile $(TACTILE) --data data --modality $(MODALITY) --seeds $(SEEDS) --out $(OUT)/held-out-$(MODALITY) -- $(FLAGS)
 
 # How the default profiles do on the shared real meshes, as a person judges them: per mesh the
 # AUC between a region people handle (a handle, a button, the top of a head) and one they do not
