@@ -126,7 +126,12 @@ data: build
 # 10.3% -> 9.7%; real AUC grasp 0.932 -> 0.997 (the screwdriver 0.74 -> 0.98), press 0.968 ->
 # 0.966. Touch takes none: held out it went 5.7% -> 4.5% at 0.10, but Table 1 5.7% -> 6.2% by
 # comparison and 6.2% -> 6.8% by mesh (the rabbit 7.2 -> 8.5), so it keeps the paper-style two
-# passes. The networks do not depend on it.
+# passes. The networks do not depend on it. Press was chosen again for its present network
+# (16 view pairs, `make held-out MODALITY=press`, seeds 1 and 2, the same models scored at each
+# radius): 0.10 6.5% and 5.0%, 0.05 5.5% and 4.4%, 0.075 5.7% and 4.7%, radius 0 (no blending) 5.5% and 5.5%;
+# Table 1 on the same fold models 6.3% -> 5.7% by comparison, 9.2% -> 8.8% by mesh; real AUC
+# 0.970 -> 0.970 (the alarm clock 0.941 -> 0.939), so press takes 0.05. Grasp, the same way:
+# 0.10 5.8% and 6.1%, 0.125 6.1% (seed 2), 0.15 5.7% and 6.6%: within the noise, it keeps 0.15.
 # Grasp takes the wider network with 16 view pairs per comparison (as touch does), trained 100
 # passes, the length Table 1 measures: held out (seed 7, 100 passes) 7.8% -> 5.7% (the teapot
 # 26.2 -> 10.3, the hammer 5.0 -> 1.0; the wider network alone 8.1%, the 16 view pairs alone
@@ -141,7 +146,7 @@ PROFILE_FLAGS := $(TRAIN_FLAGS) --pose auto-up
 CONTEXT_FLAGS := --context-window-px 300 --context-stride-px 20
 NETWORK_FLAGS := --hidden 200,200,100,50 --view-pairs 16
 GRASP_FLAGS := $(PROFILE_FLAGS) $(NETWORK_FLAGS) --passes 100 --rotations 2 $(CONTEXT_FLAGS) --depth-gain 4 --position-inputs --axis-inputs --blend-radius 0.15
-PRESS_FLAGS := $(TRAIN_FLAGS) $(NETWORK_FLAGS) --passes 200 --pose auto-up-flat --rotations 2 --depth-gain 4 --position-inputs --up-inputs --axis-inputs --blend-radius 0.1
+PRESS_FLAGS := $(TRAIN_FLAGS) $(NETWORK_FLAGS) --passes 200 --pose auto-up-flat --rotations 2 --depth-gain 4 --position-inputs --up-inputs --axis-inputs --blend-radius 0.05
 TOUCH_FLAGS := $(PROFILE_FLAGS) $(NETWORK_FLAGS) --passes 200 --rotations 6 $(CONTEXT_FLAGS) --up-inputs
 profiles: build
 	@test -f data/grasp/rankings.jsonl || { echo "no data/: run make data first"; exit 2; }
