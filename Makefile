@@ -131,7 +131,8 @@ data: build
 # radius): 0.10 6.5% and 5.0%, 0.05 5.5% and 4.4%, 0.075 5.7% and 4.7%, radius 0 (no blending) 5.5% and 5.5%;
 # Table 1 on the same fold models 6.3% -> 5.7% by comparison, 9.2% -> 8.8% by mesh; real AUC
 # 0.970 -> 0.970 (the alarm clock 0.941 -> 0.939), so press takes 0.05. Grasp, the same way:
-# 0.10 5.8% and 6.1%, 0.125 6.1% (seed 2), 0.15 5.7% and 6.6%: within the noise, it keeps 0.15.
+# 0.10 5.8% and 6.1%, 0.125 5.5% and 6.1%, 0.15 5.7% and 6.6%: within the noise, and at 0.125
+# the real meshes lose (AUC 0.997 -> 0.990: the screwdriver 0.975, the pan 0.960); it keeps 0.15.
 # Grasp takes the wider network with 16 view pairs per comparison (as touch does), trained 100
 # passes, the length Table 1 measures: held out (seed 7, 100 passes) 7.8% -> 5.7% (the teapot
 # 26.2 -> 10.3, the hammer 5.0 -> 1.0; the wider network alone 8.1%, the 16 view pairs alone
