@@ -128,8 +128,8 @@ data: build
 # comparison and 6.2% -> 6.8% by mesh (the rabbit 7.2 -> 8.5), so it keeps the paper-style two
 # passes. The networks do not depend on it. Press was chosen again for its present network
 # (16 view pairs, `make held-out MODALITY=press`, seeds 1 and 2, the same models scored at each
-# radius): 0.10 6.5% and 5.0%, 0.05 5.5% and 4.4%, 0.075 5.7% and 4.7%, radius 0 (no blending) 5.5% and 5.5%;
-# Table 1 on the same fold models 6.3% -> 5.7% by comparison, 9.2% -> 8.8% by mesh; real AUC
+# radius): 0.10 6.5% and 5.0%, 0.075 5.7% and 4.7%, 0.05 5.5% and 4.4%, no blending 5.5% and
+# 5.5%; Table 1 on the same fold models 6.3% -> 5.7% by comparison, 9.2% -> 8.8% by mesh; real AUC
 # 0.970 -> 0.970 (the alarm clock 0.941 -> 0.939), so press takes 0.05. Grasp, the same way:
 # 0.10 5.8% and 6.1%, 0.125 5.5% and 6.1%, 0.15 5.7% and 6.6%: within the noise, and at 0.125
 # the real meshes lose (AUC 0.997 -> 0.990: the screwdriver 0.975, the pan 0.960); it keeps 0.15.

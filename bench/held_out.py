@@ -14,9 +14,9 @@ the profile's settings), so compare settings over two or three seeds.
   make held-out MODALITY=grasp SEEDS=1,2          (the profile's flags, `make data` first)
   python3 bench/held_out.py --modality grasp --seeds 1,2 --out out/held-out -- --passes 100 ...
 
- Each seed takes about as long as one profile's training at the flags' passes.
+Each seed takes about as long as one profile's training at the flags' passes.
 """
-import argparse, json, os, random, re, subprocess, sys, time
+import argparse, json, os, random, subprocess, sys, time
 
 SPLIT_SEED = 7
 
@@ -30,16 +30,24 @@ def split(rankings, test_path, train_path):
     random.Random(SPLIT_SEED).shuffle(body)
     k = len(body) // 5
     for path, part in ((test_path, body[:k]), (train_path, body[k:])):
-        with open(path + ".tmp", "w") as f:
-            f.write("\n".join(head + part) + "\n")
-        os.replace(path + ".tmp", path)
+        write(path, "\n".join(head + part) + "\n")
     return k, len(body) - k
 
 
-def table(md):
-    """(family, samples, % error) rows of a `tactile eval` Markdown table."""
-    return [(n.strip("* "), int(s), float(e))
-            for n, s, e in re.findall(r"^\| ([a-z* ]+?) \| (\d+) \| ([\d.]+) \|", md, re.M)]
+def write(path, text):
+    """Writes `text` through a temporary file, so no half-written file is left."""
+    with open(path + ".tmp", "w") as f:
+        f.write(text)
+    os.replace(path + ".tmp", path)
+
+
+def table(results):
+    """(family, samples, % error) rows of `tactile eval`'s results.json, families in its order
+    (names with spaces, as its Markdown table prints them), then "all"."""
+    r = results["result"]
+    rows = [(name.replace("_", " "), c["total"], c["wrong"]) for name, c in r["per_family"].items()]
+    rows.append(("all", r["overall"]["total"], r["overall"]["wrong"]))
+    return [(n, t, 100.0 * w / t if t else float("nan")) for n, t, w in rows]
 
 
 def main():
@@ -73,6 +81,8 @@ def main():
     print(f"{rankings}: {k} comparisons held out (split seed {SPLIT_SEED}), {rest} to train on",
           flush=True)
     seeds = [int(s) for s in a.seeds.split(",") if s.strip()]
+    if not seeds:
+        sys.exit("--seeds: give at least one training seed, such as 1,2")
     results = {}
     for seed in seeds:
         model = os.path.join(work, f"seed{seed}.model.json")
@@ -83,28 +93,24 @@ def main():
         ev = os.path.join(work, f"seed{seed}-eval")
         subprocess.run([a.tactile, "-q", "eval", test, "--model", model, "-o", ev], check=True,
                        stdout=subprocess.DEVNULL)
-        md = next(f for f in sorted(os.listdir(ev)) if f.endswith(".md"))
-        with open(os.path.join(ev, md)) as f:
-            results[seed] = table(f.read())
-        overall = [e for n, _, e in results[seed] if n == "all"]
-        print(f"seed {seed}: trained in {secs:.0f} s, held-out error {overall[0] if overall else '?'}%",
+        with open(os.path.join(ev, "results.json")) as f:
+            results[seed] = table(json.load(f))
+        print(f"seed {seed}: trained in {secs:.0f} s, held-out error {results[seed][-1][2]:.1f}%",
               flush=True)
     families = [n for n, _, _ in results[seeds[0]]]
     lines = [f"{a.modality}, held-out fifth (split seed {SPLIT_SEED}), `tactile train "
              + " ".join(flags) + "`", "",
              "| object | samples | " + " | ".join(f"seed {s} (% error)" for s in seeds) + " | mean |",
              "|---|---:|" + "---:|" * (len(seeds) + 1)]
-    for fam in families:
-        row = {s: next((e for n, _, e in results[s] if n == fam), None) for s in seeds}
-        samples = next(c for n, c, _ in results[seeds[0]] if n == fam)
-        vals = [row[s] for s in seeds if row[s] is not None]
-        mean = sum(vals) / len(vals) if vals else float("nan")
+    # Every seed scores the same held-out comparisons, so the rows line up.
+    for k, fam in enumerate(families):
+        errors = [results[s][k][2] for s in seeds]
         name = f"**{fam}**" if fam == "all" else fam
-        lines.append(f"| {name} | {samples} | " + " | ".join(f"{row[s]:.1f}" for s in seeds)
-                     + f" | {mean:.1f} |")
+        lines.append(f"| {name} | {results[seeds[0]][k][1]} | "
+                     + " | ".join(f"{e:.1f}" for e in errors)
+                     + f" | {sum(errors) / len(errors):.1f} |")
     text = "\n".join(lines) + "\n"
-    with open(os.path.join(a.out, "held-out.md"), "w") as f:
-        f.write(text)
+    write(os.path.join(a.out, "held-out.md"), text)
     print(text)
 
 
