@@ -95,7 +95,7 @@ pub fn vertex_saliency(
     let net = model.network();
     let frame = Frame::new(mesh, &model.views)?;
     let (up, turn) = crate::views::up_rotation(mesh, &model.views, options.up);
-    let vp = viewpoints(&model.views.directions, turn);
+    let vp = viewpoints(&model.views.directions, model.views.screen_up, turn);
     let views = render_views(mesh, &frame, &vp);
     let all: Vec<u32> = (0..mesh.positions.len() as u32).collect();
     let vv = vertex_views(mesh, &views, &all, &model.views);
@@ -288,7 +288,7 @@ pub fn view_images(
     let net = model.network();
     let frame = Frame::new(mesh, &model.views)?;
     let (up, turn) = crate::views::up_rotation(mesh, &model.views, up);
-    let vp = viewpoints(&model.views.directions, turn);
+    let vp = viewpoints(&model.views.directions, model.views.screen_up, turn);
     let views = render_views(mesh, &frame, &vp);
     let mut centres = Vec::new();
     for (k, v) in views.iter().enumerate() {
@@ -371,7 +371,7 @@ mod tests {
         let views = render_views(
             &t.mesh,
             &frame,
-            &viewpoints(&m.views.directions, glam::Quat::IDENTITY),
+            &viewpoints(&m.views.directions, m.views.screen_up, glam::Quat::IDENTITY),
         );
         let all: Vec<u32> = (0..t.mesh.positions.len() as u32).collect();
         let vv = vertex_views(&t.mesh, &views, &all, &m.views);

@@ -58,9 +58,10 @@ pub struct PatchOptions {
     /// represent the position of the pixel that we are computing the saliency for"; here it is
     /// given directly): the patch centre's offset from the image centre, across and down, in half
     /// image heights, and its depth in front of (negative) or behind the bounding-sphere centre
-    /// in depth units. Views look at the bounding-sphere centre with up kept up where the pose
-    /// finds it, so these say how high on the object and how far from its middle a point is
-    /// (default false).
+    /// in depth units. Views look at the bounding-sphere centre; with
+    /// [`crate::views::ScreenUp::Up`] the side and corner views keep the mesh's up as screen up,
+    /// so these say how high on the object and how far from its middle a point is (with the
+    /// earlier `FrameY` only the views along the frame's y do; default false).
     #[serde(default)]
     pub position_inputs: bool,
     /// Two more inputs after those (not in the paper): how high the patch centre's surface
@@ -636,7 +637,11 @@ mod tests {
         let m = cube(20.0, 4);
         let o = ViewOptions::default();
         let frame = Frame::new(&m, &o).unwrap();
-        let views = render_views(&m, &frame, &viewpoints(&o.directions, Quat::IDENTITY));
+        let views = render_views(
+            &m,
+            &frame,
+            &viewpoints(&o.directions, o.screen_up, Quat::IDENTITY),
+        );
         let p = PatchOptions::default();
         let s = Sampler::new(&p, frame.depth_unit_mm, UpAxis::of(&m, Vec3::Z));
         let v = &views[4];
@@ -717,7 +722,11 @@ mod tests {
                 ..ViewOptions::default()
             };
             let frame = Frame::new(&m, &o).unwrap();
-            let views = render_views(&m, &frame, &viewpoints(&o.directions, Quat::IDENTITY));
+            let views = render_views(
+                &m,
+                &frame,
+                &viewpoints(&o.directions, o.screen_up, Quat::IDENTITY),
+            );
             let s = Sampler::new(&p, frame.depth_unit_mm, UpAxis::of(&m, Vec3::Z));
             let n = s.inputs();
             let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
@@ -740,7 +749,11 @@ mod tests {
         let m = cube(20.0, 4);
         let o = ViewOptions::default();
         let frame = Frame::new(&m, &o).unwrap();
-        let views = render_views(&m, &frame, &viewpoints(&o.directions, Quat::IDENTITY));
+        let views = render_views(
+            &m,
+            &frame,
+            &viewpoints(&o.directions, o.screen_up, Quat::IDENTITY),
+        );
         let p = PatchOptions {
             position_inputs: true,
             ..PatchOptions::default()
@@ -827,7 +840,7 @@ mod tests {
         let mut out = vec![0.0; n];
         let mut checked = 0;
         for turn in [0.0f32, 1.1, 4.0] {
-            let vp = viewpoints(&o.directions, Quat::from_rotation_z(turn));
+            let vp = viewpoints(&o.directions, o.screen_up, Quat::from_rotation_z(turn));
             let views = render_views(&m, &frame, &vp);
             for v in &views {
                 let g = s.grid(v);
@@ -854,7 +867,11 @@ mod tests {
         assert!(checked > 1000, "{checked}");
         // The patches before them are the main and mid levels'.
         let plain = Sampler::new(&PatchOptions::default(), frame.depth_unit_mm, up);
-        let views = render_views(&m, &frame, &viewpoints(&o.directions, Quat::IDENTITY));
+        let views = render_views(
+            &m,
+            &frame,
+            &viewpoints(&o.directions, o.screen_up, Quat::IDENTITY),
+        );
         let mut q = vec![0.0; 225];
         let zr = Sampler::center_depth(&views[0], 150, 150, 0.0);
         plain.extract_direct(&views[0], 150, 150, zr, &mut q);
@@ -891,7 +908,7 @@ mod tests {
             let n = s.inputs();
             let mut out = vec![0.0; n];
             let mut seen: Vec<Option<[f32; 4]>> = vec![None; m.positions.len()];
-            let vp = viewpoints(&o.directions, Quat::from_rotation_z(0.7));
+            let vp = viewpoints(&o.directions, o.screen_up, Quat::from_rotation_z(0.7));
             let views = render_views(&m, &frame, &vp);
             for v in &views {
                 let g = s.grid(v);
@@ -942,7 +959,11 @@ mod tests {
         let m = crate::synthetic::handle_box(2, true).mesh;
         let o = ViewOptions::default();
         let frame = Frame::new(&m, &o).unwrap();
-        let views = render_views(&m, &frame, &viewpoints(&o.directions, Quat::IDENTITY));
+        let views = render_views(
+            &m,
+            &frame,
+            &viewpoints(&o.directions, o.screen_up, Quat::IDENTITY),
+        );
         let v = &views[6];
         let one = Sampler::new(
             &PatchOptions::default(),

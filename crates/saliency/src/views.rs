@@ -7,9 +7,19 @@
 //! Other sets are settings: evenly spread directions ([`Directions::Spread`]) or a list of your
 //! own ([`Directions::Custom`]).
 //!
-//! Screen "up" is world +Y projected onto the image plane, or world +Z for the two views along Y,
-//! so a patch's orientation means the same thing in every view and on every mesh (the up
-//! direction is part of what the network learns; see [`crate::train::TrainOptions::rotations`]).
+//! Screen "up" ([`ScreenUp`], stored in the model file) is, in the frame where the mesh's up is
+//! +Z ([`crate::pose`]):
+//! - [`ScreenUp::Up`]: +Z projected onto the image plane, or +Y for the two views along Z, so
+//!   the twelve side and corner views see the object upright, as a person looks at it, and a
+//!   patch's "down" is down the object in every one of them (not in the paper, which does not
+//!   say; chosen on the held-out fifth: grasp 5.7% and 6.6% -> 5.1% and 5.0%, the desk lamp and
+//!   the teapot gaining most);
+//! - [`ScreenUp::FrameY`]: +Y projected, or +Z for the two views along Y, the convention of the
+//!   models trained before the setting (files without the field mean it): the side views along
+//!   X and the corner views then see the object on its side, and the views along Y upright.
+//!
+//! Either way a patch's orientation means the same thing on every mesh (see
+//! [`crate::train::TrainOptions::rotations`]).
 //!
 //! Two scale modes ([`ScaleMode`]): `fit` scales each mesh to fit the image (the paper), and
 //! `physical` uses a fixed number of millimetres per pixel, so a toy car and a real car give
@@ -115,6 +125,33 @@ impl ScaleMode {
     }
 }
 
+/// Which way is screen up in each view (see the module docs).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ScreenUp {
+    /// The frame's +Y (+Z for the views along Y): the models trained before the setting.
+    #[default]
+    FrameY,
+    /// The mesh's up (+Y for the views along it): the side and corner views see it upright.
+    Up,
+}
+
+impl ScreenUp {
+    fn is_frame_y(&self) -> bool {
+        *self == ScreenUp::FrameY
+    }
+
+    /// The up hint of a view looking from `d` (unit, in the frame where the mesh's up is +Z).
+    fn hint(self, d: Vec3) -> Vec3 {
+        match self {
+            ScreenUp::FrameY if d.y.abs() > 0.99 => Vec3::Z,
+            ScreenUp::FrameY => Vec3::Y,
+            ScreenUp::Up if d.z.abs() > 0.99 => Vec3::Y,
+            ScreenUp::Up => Vec3::Z,
+        }
+    }
+}
+
 /// The view settings a model is trained with and used with (stored in the model file).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ViewOptions {
@@ -134,6 +171,10 @@ pub struct ViewOptions {
     /// `AutoUp`; files without the field were trained as `AsIs`.
     #[serde(default)]
     pub pose: crate::pose::PoseMode,
+    /// Which way is screen up in each view (default [`ScreenUp::FrameY`], which files without
+    /// the field were trained with; the profiles use [`ScreenUp::Up`]).
+    #[serde(default, skip_serializing_if = "ScreenUp::is_frame_y")]
+    pub screen_up: ScreenUp,
 }
 
 impl Default for ViewOptions {
@@ -145,6 +186,7 @@ impl Default for ViewOptions {
             visibility_tolerance_px: 1.5,
             fallback_views: 3,
             pose: crate::pose::PoseMode::AutoUp,
+            screen_up: ScreenUp::FrameY,
         }
     }
 }
@@ -216,19 +258,16 @@ pub struct Viewpoint {
     pub up_hint: Vec3,
 }
 
-/// The viewpoints of `directions`, turned by `rotation` (identity for the standard views; a
-/// random rotation for augmented training views). Turning the views by R is the same as turning
-/// the mesh by R^-1.
-pub fn viewpoints(directions: &Directions, rotation: Quat) -> Vec<Viewpoint> {
+/// The viewpoints of `directions` with `screen_up`, turned by `rotation` (identity for the
+/// standard views; a random rotation for augmented training views). Turning the views by R is
+/// the same as turning the mesh by R^-1.
+pub fn viewpoints(directions: &Directions, screen_up: ScreenUp, rotation: Quat) -> Vec<Viewpoint> {
     directions
         .unit_vectors()
         .into_iter()
-        .map(|d| {
-            let up = if d.y.abs() > 0.99 { Vec3::Z } else { Vec3::Y };
-            Viewpoint {
-                direction: rotation * d,
-                up_hint: rotation * up,
-            }
+        .map(|d| Viewpoint {
+            direction: rotation * d,
+            up_hint: rotation * screen_up.hint(d),
         })
         .collect()
 }
@@ -340,6 +379,62 @@ impl Frame {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Screen up of each view of `up_axis`-up meshes under `screen_up`, in mesh coordinates.
+    fn screen_ups(up_axis: crate::pose::Up, screen_up: ScreenUp) -> Vec<(Vec3, Vec3)> {
+        let turn = up_axis.to_z().inverse();
+        viewpoints(&Directions::Cube14, screen_up, turn)
+            .into_iter()
+            .map(|v| {
+                let c = Camera::new(Vec3::ZERO, v.direction, v.up_hint, 1.0, 8, 8);
+                (v.direction, c.up)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn upright_views_see_the_mesh_up_as_screen_up_in_every_side_and_corner_view() {
+        for axis in [crate::pose::Up::PosZ, crate::pose::Up::PosY] {
+            let up = axis.vector();
+            let views = screen_ups(axis, ScreenUp::Up);
+            let mut upright = 0;
+            for (d, screen) in &views {
+                if d.dot(up).abs() > 0.99 {
+                    continue;
+                }
+                // Screen up is the mesh's up as far as the view allows: its projection.
+                let want = (up - *d * d.dot(up)).normalize();
+                assert!(
+                    screen.dot(want) > 0.999,
+                    "{axis:?} view {d}: screen up {screen}"
+                );
+                upright += 1;
+            }
+            assert_eq!(upright, 12);
+            // The earlier convention saw the views along the frame's x on their side.
+            let side = screen_ups(axis, ScreenUp::FrameY);
+            let along_x = side
+                .iter()
+                .find(|(d, _)| d.dot(up).abs() < 0.01 && d.x.abs() > 0.99);
+            let (_, s) = along_x.expect("a view along x");
+            assert!(s.dot(up).abs() < 1e-3, "{axis:?}: {s}");
+        }
+    }
+
+    #[test]
+    fn screen_up_is_left_out_of_files_when_it_is_the_earlier_convention() {
+        let old = serde_json::to_string(&ViewOptions::default()).unwrap();
+        assert!(!old.contains("screen_up"), "{old}");
+        let back: ViewOptions = serde_json::from_str(&old).unwrap();
+        assert_eq!(back.screen_up, ScreenUp::FrameY);
+        let new = ViewOptions {
+            screen_up: ScreenUp::Up,
+            ..ViewOptions::default()
+        };
+        let json = serde_json::to_string(&new).unwrap();
+        assert!(json.contains("\"screen_up\":\"up\""), "{json}");
+        assert_eq!(serde_json::from_str::<ViewOptions>(&json).unwrap(), new);
+    }
 
     #[test]
     fn cube14_has_axes_and_corners_all_distinct() {

@@ -38,6 +38,15 @@ pub enum PoseArg {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ScreenUpArg {
+    /// The side and corner views see the mesh upright (its up is screen up).
+    Up,
+    /// Screen up is the view frame's +y (+z for the views along y): the models trained before
+    /// this setting, the side views along x seeing the mesh on its side.
+    FrameY,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum ScaleArg {
     /// Each mesh scaled to fit the depth images (the paper).
     Fit,
@@ -103,6 +112,10 @@ pub struct TrainSettings {
     /// it stands on) or as-is (the file's +z, the paper).
     #[arg(long, value_enum, default_value_t = PoseArg::AutoUp)]
     pub pose: PoseArg,
+    /// Which way is screen up in the views (saliency::views): up (the mesh's up, so the side
+    /// views see it upright; the profiles use it) or frame-y (the convention of earlier models).
+    #[arg(long, value_enum, default_value_t = ScreenUpArg::FrameY)]
+    pub screen_up: ScreenUpArg,
     /// A second, coarse context patch over a wider window, appended to the input (0 = none,
     /// the paper): its window in pixels.
     #[arg(long, default_value_t = 0, value_name = "PX")]
@@ -253,6 +266,10 @@ impl TrainSettings {
                     PoseArg::AutoUp => saliency::pose::PoseMode::AutoUp,
                     PoseArg::AutoUpFlat => saliency::pose::PoseMode::AutoUpFlat,
                     PoseArg::AsIs => saliency::pose::PoseMode::AsIs,
+                },
+                screen_up: match a.screen_up {
+                    ScreenUpArg::Up => saliency::views::ScreenUp::Up,
+                    ScreenUpArg::FrameY => saliency::views::ScreenUp::FrameY,
                 },
                 ..ViewOptions::default()
             },
