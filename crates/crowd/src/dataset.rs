@@ -36,7 +36,7 @@ pub struct DataOptions {
     /// Share of each modality's comparisons that come from crowd HITs; the rest from the
     /// selection tool. Default 0.25 (the paper: 4,200 of 17,400).
     pub hit_share: f64,
-    /// How each mesh is posed when written. Default [`Posing::Upright`].
+    /// How each mesh is posed when written. Default [`Posing::Resting`].
     pub posing: Posing,
     pub population: PopulationOptions,
     pub hits: HitOptions,
@@ -58,7 +58,7 @@ impl Default for DataOptions {
                 (Modality::Touch, 6),
             ],
             hit_share: 0.25,
-            posing: Posing::Upright,
+            posing: Posing::Resting,
             population: PopulationOptions::default(),
             hits: HitOptions::default(),
             tool: ToolOptions::default(),
@@ -77,6 +77,14 @@ pub enum Posing {
     /// model trained on these learns shapes in the poses real meshes come in, and to find up
     /// (`saliency::pose`).
     Upright,
+    /// As [`Posing::Upright`], except that the long tools ([`rests_on_its_side`]: screwdrivers,
+    /// shovels, knives, hammers) lie on their side, turned about their length by a random
+    /// angle, as such tools rest on a table and as their scans come (the ContactDB and YCB
+    /// tools of `../shared/meshes` all lie): a model that meets them only standing learns
+    /// where their parts are in height (upright views, `saliency::views::ScreenUp::Up`) and
+    /// gets the real lying screwdriver backwards (AUC 0.43). The crowd is shown every shape
+    /// upright, as in `Upright`, so its answers are the same; only the files lie.
+    Resting,
     /// Exactly as generated: +Z up, no turn.
     AsGenerated,
     /// Turned at random altogether: no up survives (for models trained without up).
@@ -213,6 +221,15 @@ struct Built {
     csv: Vec<u8>,
 }
 
+/// Whether `family` rests on its side under [`Posing::Resting`]: the long tools, which no table
+/// holds upright.
+pub fn rests_on_its_side(family: Family) -> bool {
+    matches!(
+        family,
+        Family::Screwdriver | Family::Shovel | Family::Knife | Family::Hammer
+    )
+}
+
 /// Generates one mesh of a modality: the shape, its rotation, its files.
 fn build_mesh(
     options: &DataOptions,
@@ -228,10 +245,14 @@ fn build_mesh(
         ChaCha8Rng::seed_from_u64(shapes::mix_seed(STREAM_ROTATION ^ stream, options.seed));
     // A rotation can (very rarely) round two vertices onto one point; draw again if so.
     for _ in 0..8 {
-        let rotation = match options.posing {
-            Posing::Random => shapes::random_rotation(&mut rng),
-            Posing::AsGenerated => glam::Quat::IDENTITY,
-            Posing::Upright => {
+        // The pose written, and the pose the crowd is shown (upright: see `Posing::Resting`).
+        let (rotation, shown) = match options.posing {
+            Posing::Random => {
+                let r = shapes::random_rotation(&mut rng);
+                (r, r)
+            }
+            Posing::AsGenerated => (glam::Quat::IDENTITY, glam::Quat::IDENTITY),
+            Posing::Upright | Posing::Resting => {
                 use rand::RngExt;
                 let yaw = glam::Quat::from_rotation_z(rng.random::<f32>() * std::f32::consts::TAU);
                 // +Z up becomes +Y up by a quarter turn about X.
@@ -241,7 +262,17 @@ fn build_mesh(
                 } else {
                     glam::Quat::IDENTITY
                 };
-                convention * yaw
+                // Laid down: turned about its length (generated along Z) by a random angle, then
+                // a quarter turn about Y puts the length along X. (Drawn after the upright
+                // pose's numbers, so every other family's meshes keep their bytes.)
+                let lay = if options.posing == Posing::Resting && rests_on_its_side(family) {
+                    let roll =
+                        glam::Quat::from_rotation_z(rng.random::<f32>() * std::f32::consts::TAU);
+                    glam::Quat::from_rotation_y(std::f32::consts::FRAC_PI_2) * roll
+                } else {
+                    glam::Quat::IDENTITY
+                };
+                (convention * yaw * lay, convention * yaw)
             }
         };
         let m = shape.rotated(rotation);
@@ -265,7 +296,14 @@ fn build_mesh(
                 parts.names[parts.vertex_part[v] as usize]
             ));
         }
-        let area = mesh::normals::vertex_areas(&m);
+        // The crowd sees the shape upright: with the same numbers it gives the same answers
+        // as in `Posing::Upright`, whichever way the file lies.
+        let seen = if shown == rotation {
+            m.clone()
+        } else {
+            shape.rotated(shown)
+        };
+        let area = mesh::normals::vertex_areas(&seen);
         let tool_weight = crate::items::tool_weights(&area, &parts.vertex_part);
         return Ok(Built {
             record: MeshRecord {
@@ -279,7 +317,7 @@ fn build_mesh(
                 parts: parts.names.clone(),
                 comparisons: 0,
             },
-            mesh: m,
+            mesh: seen,
             latent,
             area,
             tool_weight,

@@ -300,3 +300,64 @@ fn same_seed_same_bytes() {
     let (c, _) = run(4);
     assert_ne!(a, c);
 }
+
+/// The widest axis of a mesh file's bounding box (0 = x, 1 = y, 2 = z) and its extents.
+fn widest_axis(bytes: &[u8]) -> (usize, [f32; 3]) {
+    let m = meshio::read_canonical(bytes, Some("obj")).unwrap().mesh;
+    let b = mesh::bounding_box(&m.positions);
+    let e = (b.max - b.min).to_array();
+    let k = (0..3).max_by(|&i, &j| e[i].total_cmp(&e[j])).unwrap();
+    (k, e)
+}
+
+#[test]
+fn resting_lays_the_long_tools_down_and_the_crowd_answers_as_for_upright() {
+    let resting = small_options(3, &[(Modality::Grasp, 300)]);
+    assert_eq!(resting.posing, crowd::dataset::Posing::Resting);
+    let upright = DataOptions {
+        posing: crowd::dataset::Posing::Upright,
+        ..resting.clone()
+    };
+    let (r, u) = (
+        simulate(&resting, &progress::Silent).unwrap(),
+        simulate(&upright, &progress::Silent).unwrap(),
+    );
+    let (r, u) = (&r.modalities[0], &u.modalities[0]);
+    // The same answers on the same vertices; only the tools' files (and their hashes) differ.
+    assert_eq!(r.comparisons.len(), u.comparisons.len());
+    for (a, b) in r.comparisons.iter().zip(&u.comparisons) {
+        assert_eq!(
+            (&a.mesh, a.a, a.b, a.relation),
+            (&b.mesh, b.a, b.b, b.relation)
+        );
+    }
+    let mut lying = 0;
+    for (a, b) in r.meshes.iter().zip(&u.meshes) {
+        let file = |d: &crowd::dataset::ModalityData| {
+            d.files
+                .iter()
+                .find(|f| f.path == a.path)
+                .unwrap()
+                .bytes
+                .clone()
+        };
+        let family = Family::ALL.iter().find(|f| f.name() == a.family).unwrap();
+        // The upright file's up: +Z or +Y, the axis its rotation turns +Z to.
+        let q = glam::Quat::from_array(b.rotation);
+        let up = (q * glam::Vec3::Z).abs();
+        let up_axis = if up.y > up.z { 1 } else { 2 };
+        if crowd::dataset::rests_on_its_side(*family) {
+            assert_ne!(a.sha256, b.sha256, "{}", a.path);
+            // Standing, the tool is longest along up; lying, across it.
+            let (k_up, _) = widest_axis(&file(u));
+            let (k_lying, e) = widest_axis(&file(r));
+            assert_eq!(k_up, up_axis, "{} stands", a.path);
+            assert_ne!(k_lying, up_axis, "{} lies: extents {e:?}", a.path);
+            lying += 1;
+        } else {
+            assert_eq!(a.sha256, b.sha256, "{}", a.path);
+            assert_eq!(file(r), file(u));
+        }
+    }
+    assert_eq!(lying, 4, "screwdriver, shovel, knife and hammer");
+}

@@ -12,6 +12,7 @@ use std::path::{Path, PathBuf};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum PosingArg {
+    Resting,
     Upright,
     AsGenerated,
     Random,
@@ -52,9 +53,10 @@ pub struct Args {
     /// Share of applicants who click at random everywhere (stopped by the qualification test).
     #[arg(long, default_value_t = 0.15)]
     pub spammer_share: f64,
-    /// How meshes are posed: upright in the +Z-up or +Y-up convention with a random turn about
-    /// up (the default), as generated (+Z up), or turned at random altogether.
-    #[arg(long, value_enum, default_value_t = PosingArg::Upright)]
+    /// How meshes are posed: resting (the default: upright in the +Z-up or +Y-up convention
+    /// with a random turn about up, the long tools lying on their side), upright (the tools
+    /// standing too), as generated (+Z up), or turned at random altogether.
+    #[arg(long, value_enum, default_value_t = PosingArg::Resting)]
     pub posing: PosingArg,
     /// Replace data already in DIR.
     #[arg(long)]
@@ -78,6 +80,7 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
         seed: args.seed,
         hit_share: args.hit_share,
         posing: match args.posing {
+            PosingArg::Resting => crowd::dataset::Posing::Resting,
             PosingArg::Upright => crowd::dataset::Posing::Upright,
             PosingArg::AsGenerated => crowd::dataset::Posing::AsGenerated,
             PosingArg::Random => crowd::dataset::Posing::Random,
