@@ -84,7 +84,14 @@ data: build
 # at 3e-4 for 200 passes (100 for grasp, below; the paper's descent at 1e-4 learns far slower
 # on this data), meshes put with their up on screen up (auto-up), and random turns about up per
 # mesh, all three through the same wider network with 16 view pairs per comparison
-# (NETWORK_FLAGS; the paper prints only the first layer's size). Chosen by the
+# (NETWORK_FLAGS; the paper prints only the first layer's size) and with the side and corner
+# views seeing each mesh upright (`--screen-up up`; before, the views along x saw it on its
+# side: held out, seeds 1 and 2, grasp 5.7% and 6.6% -> 5.1% and 5.0%, the desk lamp 19.4% ->
+# 10.8% and 8.6%, the teapot 10.3% and 17.8% -> 3.7% and 9.3%; press 5.5% and 4.4% -> 3.4% and
+# 3.9%; touch 4.2% and 5.7% -> 3.4% and 4.2%). It needs the data's long tools lying, as real
+# scans of tools lie (`make data`'s resting pose): trained on standing tools, the upright views
+# put the real lying screwdriver at AUC 0.43; with the tools lying grasp is 4.6% and 4.2% held
+# out, Table 1 6.7% -> 5.2% by comparison (README), the real means 0.998, 0.976, 1.000. Chosen by the
 # 5-fold error on the generated data and by the shared real meshes (`make real-check`: does a
 # person's high region score above their low one), since the generated data cannot show how
 # real scans differ:
@@ -145,7 +152,7 @@ data: build
 TRAIN_FLAGS := --optimizer adam --lr 3e-4 --seed 1
 PROFILE_FLAGS := $(TRAIN_FLAGS) --pose auto-up
 CONTEXT_FLAGS := --context-window-px 300 --context-stride-px 20
-NETWORK_FLAGS := --hidden 200,200,100,50 --view-pairs 16
+NETWORK_FLAGS := --hidden 200,200,100,50 --view-pairs 16 --screen-up up
 GRASP_FLAGS := $(PROFILE_FLAGS) $(NETWORK_FLAGS) --passes 100 --rotations 2 $(CONTEXT_FLAGS) --depth-gain 4 --position-inputs --axis-inputs --blend-radius 0.15
 PRESS_FLAGS := $(TRAIN_FLAGS) $(NETWORK_FLAGS) --passes 200 --pose auto-up-flat --rotations 2 --depth-gain 4 --position-inputs --up-inputs --axis-inputs --blend-radius 0.05
 TOUCH_FLAGS := $(PROFILE_FLAGS) $(NETWORK_FLAGS) --passes 200 --rotations 6 $(CONTEXT_FLAGS) --up-inputs
