@@ -85,7 +85,7 @@ data: build
 # on this data), meshes put with their up on screen up (auto-up), and random turns about up per
 # mesh, all three through the same wider network with 16 view pairs per comparison
 # (NETWORK_FLAGS; the paper prints only the first layer's size) and with the side and corner
-# views seeing each mesh upright (`--screen-up up`; before, the views along x saw it on its
+# views seeing each mesh upright (VIEW_FLAGS, `--screen-up up`; before, the views along x saw it on its
 # side: held out, seeds 1 and 2, grasp 5.7% and 6.6% -> 5.1% and 5.0%, the desk lamp 19.4% ->
 # 10.8% and 8.6%, the teapot 10.3% and 17.8% -> 3.7% and 9.3%; press 5.5% and 4.4% -> 3.4% and
 # 3.9%; touch 4.2% and 5.7% -> 3.4% and 4.2%). It needs the data's long tools lying, as real
@@ -152,10 +152,11 @@ data: build
 TRAIN_FLAGS := --optimizer adam --lr 3e-4 --seed 1
 PROFILE_FLAGS := $(TRAIN_FLAGS) --pose auto-up
 CONTEXT_FLAGS := --context-window-px 300 --context-stride-px 20
-NETWORK_FLAGS := --hidden 200,200,100,50 --view-pairs 16 --screen-up up
-GRASP_FLAGS := $(PROFILE_FLAGS) $(NETWORK_FLAGS) --passes 100 --rotations 2 $(CONTEXT_FLAGS) --depth-gain 4 --position-inputs --axis-inputs --blend-radius 0.15
-PRESS_FLAGS := $(TRAIN_FLAGS) $(NETWORK_FLAGS) --passes 200 --pose auto-up-flat --rotations 2 --depth-gain 4 --position-inputs --up-inputs --axis-inputs --blend-radius 0.05
-TOUCH_FLAGS := $(PROFILE_FLAGS) $(NETWORK_FLAGS) --passes 200 --rotations 6 $(CONTEXT_FLAGS) --up-inputs
+NETWORK_FLAGS := --hidden 200,200,100,50 --view-pairs 16
+VIEW_FLAGS := --screen-up up
+GRASP_FLAGS := $(PROFILE_FLAGS) $(NETWORK_FLAGS) $(VIEW_FLAGS) --passes 100 --rotations 2 $(CONTEXT_FLAGS) --depth-gain 4 --position-inputs --axis-inputs --blend-radius 0.15
+PRESS_FLAGS := $(TRAIN_FLAGS) $(NETWORK_FLAGS) $(VIEW_FLAGS) --passes 200 --pose auto-up-flat --rotations 2 --depth-gain 4 --position-inputs --up-inputs --axis-inputs --blend-radius 0.05
+TOUCH_FLAGS := $(PROFILE_FLAGS) $(NETWORK_FLAGS) $(VIEW_FLAGS) --passes 200 --rotations 6 $(CONTEXT_FLAGS) --up-inputs
 profiles: build
 	@test -f data/grasp/rankings.jsonl || { echo "no data/: run make data first"; exit 2; }
 	$(TACTILE) train data/grasp/rankings.jsonl -o profiles/grasp.model.json $(GRASP_FLAGS)

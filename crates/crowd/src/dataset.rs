@@ -298,12 +298,8 @@ fn build_mesh(
         }
         // The crowd sees the shape upright: with the same numbers it gives the same answers
         // as in `Posing::Upright`, whichever way the file lies.
-        let seen = if shown == rotation {
-            m.clone()
-        } else {
-            shape.rotated(shown)
-        };
-        let area = mesh::normals::vertex_areas(&seen);
+        let upright = (shown != rotation).then(|| shape.rotated(shown));
+        let area = mesh::normals::vertex_areas(upright.as_ref().unwrap_or(&m));
         let tool_weight = crate::items::tool_weights(&area, &parts.vertex_part);
         return Ok(Built {
             record: MeshRecord {
@@ -317,7 +313,7 @@ fn build_mesh(
                 parts: parts.names.clone(),
                 comparisons: 0,
             },
-            mesh: seen,
+            mesh: upright.unwrap_or(m),
             latent,
             area,
             tool_weight,

@@ -63,11 +63,7 @@ fn prepared() -> &'static Prepared {
         let m = big_mesh();
         let md = model();
         let frame = Frame::new(m, &md.views).unwrap();
-        let views = render_views(
-            m,
-            &frame,
-            &viewpoints(&md.views.directions, md.views.screen_up, Quat::IDENTITY),
-        );
+        let views = render_views(m, &frame, &viewpoints(&md.views, Quat::IDENTITY));
         let all: Vec<u32> = (0..m.positions.len() as u32).collect();
         let vv = vertex_views(m, &views, &all, &md.views);
         let (centres, _) = unique_centres(&views, &vv);
@@ -113,11 +109,7 @@ fn infer_100k_render_and_visibility(b: divan::Bencher) {
     let (m, md) = (big_mesh(), model());
     b.bench(|| {
         let frame = Frame::new(m, &md.views).unwrap();
-        let views = render_views(
-            m,
-            &frame,
-            &viewpoints(&md.views.directions, md.views.screen_up, Quat::IDENTITY),
-        );
+        let views = render_views(m, &frame, &viewpoints(&md.views, Quat::IDENTITY));
         let all: Vec<u32> = (0..m.positions.len() as u32).collect();
         let vv = vertex_views(m, &views, &all, &md.views);
         unique_centres(&views, &vv).0.len()

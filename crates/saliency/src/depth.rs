@@ -60,7 +60,7 @@ mod tests {
         let m = cube(20.0, 4);
         let o = ViewOptions::default();
         let frame = Frame::new(&m, &o).unwrap();
-        let views = viewpoints(&o.directions, o.screen_up, Quat::IDENTITY);
+        let views = viewpoints(&o, Quat::IDENTITY);
         let r = render_views(&m, &frame, &views);
         assert_eq!(r.len(), 14);
         for v in &r[..6] {

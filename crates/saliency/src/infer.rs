@@ -95,7 +95,7 @@ pub fn vertex_saliency(
     let net = model.network();
     let frame = Frame::new(mesh, &model.views)?;
     let (up, turn) = crate::views::up_rotation(mesh, &model.views, options.up);
-    let vp = viewpoints(&model.views.directions, model.views.screen_up, turn);
+    let vp = viewpoints(&model.views, turn);
     let views = render_views(mesh, &frame, &vp);
     let all: Vec<u32> = (0..mesh.positions.len() as u32).collect();
     let vv = vertex_views(mesh, &views, &all, &model.views);
@@ -288,7 +288,7 @@ pub fn view_images(
     let net = model.network();
     let frame = Frame::new(mesh, &model.views)?;
     let (up, turn) = crate::views::up_rotation(mesh, &model.views, up);
-    let vp = viewpoints(&model.views.directions, model.views.screen_up, turn);
+    let vp = viewpoints(&model.views, turn);
     let views = render_views(mesh, &frame, &vp);
     let mut centres = Vec::new();
     for (k, v) in views.iter().enumerate() {
@@ -368,11 +368,7 @@ mod tests {
         let r = vertex_saliency(&t.mesh, &m, &opts, &Silent).unwrap();
         let net = m.network();
         let frame = Frame::new(&t.mesh, &m.views).unwrap();
-        let views = render_views(
-            &t.mesh,
-            &frame,
-            &viewpoints(&m.views.directions, m.views.screen_up, glam::Quat::IDENTITY),
-        );
+        let views = render_views(&t.mesh, &frame, &viewpoints(&m.views, glam::Quat::IDENTITY));
         let all: Vec<u32> = (0..t.mesh.positions.len() as u32).collect();
         let vv = vertex_views(&t.mesh, &views, &all, &m.views);
         let sampler = Sampler::new(

@@ -637,11 +637,7 @@ mod tests {
         let m = cube(20.0, 4);
         let o = ViewOptions::default();
         let frame = Frame::new(&m, &o).unwrap();
-        let views = render_views(
-            &m,
-            &frame,
-            &viewpoints(&o.directions, o.screen_up, Quat::IDENTITY),
-        );
+        let views = render_views(&m, &frame, &viewpoints(&o, Quat::IDENTITY));
         let p = PatchOptions::default();
         let s = Sampler::new(&p, frame.depth_unit_mm, UpAxis::of(&m, Vec3::Z));
         let v = &views[4];
@@ -722,11 +718,7 @@ mod tests {
                 ..ViewOptions::default()
             };
             let frame = Frame::new(&m, &o).unwrap();
-            let views = render_views(
-                &m,
-                &frame,
-                &viewpoints(&o.directions, o.screen_up, Quat::IDENTITY),
-            );
+            let views = render_views(&m, &frame, &viewpoints(&o, Quat::IDENTITY));
             let s = Sampler::new(&p, frame.depth_unit_mm, UpAxis::of(&m, Vec3::Z));
             let n = s.inputs();
             let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
@@ -749,11 +741,7 @@ mod tests {
         let m = cube(20.0, 4);
         let o = ViewOptions::default();
         let frame = Frame::new(&m, &o).unwrap();
-        let views = render_views(
-            &m,
-            &frame,
-            &viewpoints(&o.directions, o.screen_up, Quat::IDENTITY),
-        );
+        let views = render_views(&m, &frame, &viewpoints(&o, Quat::IDENTITY));
         let p = PatchOptions {
             position_inputs: true,
             ..PatchOptions::default()
@@ -840,7 +828,7 @@ mod tests {
         let mut out = vec![0.0; n];
         let mut checked = 0;
         for turn in [0.0f32, 1.1, 4.0] {
-            let vp = viewpoints(&o.directions, o.screen_up, Quat::from_rotation_z(turn));
+            let vp = viewpoints(&o, Quat::from_rotation_z(turn));
             let views = render_views(&m, &frame, &vp);
             for v in &views {
                 let g = s.grid(v);
@@ -867,11 +855,7 @@ mod tests {
         assert!(checked > 1000, "{checked}");
         // The patches before them are the main and mid levels'.
         let plain = Sampler::new(&PatchOptions::default(), frame.depth_unit_mm, up);
-        let views = render_views(
-            &m,
-            &frame,
-            &viewpoints(&o.directions, o.screen_up, Quat::IDENTITY),
-        );
+        let views = render_views(&m, &frame, &viewpoints(&o, Quat::IDENTITY));
         let mut q = vec![0.0; 225];
         let zr = Sampler::center_depth(&views[0], 150, 150, 0.0);
         plain.extract_direct(&views[0], 150, 150, zr, &mut q);
@@ -908,7 +892,7 @@ mod tests {
             let n = s.inputs();
             let mut out = vec![0.0; n];
             let mut seen: Vec<Option<[f32; 4]>> = vec![None; m.positions.len()];
-            let vp = viewpoints(&o.directions, o.screen_up, Quat::from_rotation_z(0.7));
+            let vp = viewpoints(&o, Quat::from_rotation_z(0.7));
             let views = render_views(&m, &frame, &vp);
             for v in &views {
                 let g = s.grid(v);
@@ -959,11 +943,7 @@ mod tests {
         let m = crate::synthetic::handle_box(2, true).mesh;
         let o = ViewOptions::default();
         let frame = Frame::new(&m, &o).unwrap();
-        let views = render_views(
-            &m,
-            &frame,
-            &viewpoints(&o.directions, o.screen_up, Quat::IDENTITY),
-        );
+        let views = render_views(&m, &frame, &viewpoints(&o, Quat::IDENTITY));
         let v = &views[6];
         let one = Sampler::new(
             &PatchOptions::default(),

@@ -4,8 +4,8 @@
 //! What people say about an object depends on up (the crowd puts the top of a mug handle above
 //! its bottom, the top of a statue's head above its feet), and the network sees depth patches in
 //! images whose screen up follows the mesh's up ([`crate::views::ScreenUp`]): it can only learn
-//! that if up means the same on every mesh. So before its views are rendered every mesh is turned so its up is +Z, in
-//! training and in use:
+//! that if up means the same on every mesh. So before its views are rendered every mesh is
+//! turned so its up is +Z, in training and in use:
 //!
 //! - [`PoseMode::AutoUp`] chooses between the two conventions, +Z and +Y, by where the mesh
 //!   stands: for each, the footprint is the convex hull (in the ground plane) of the vertices

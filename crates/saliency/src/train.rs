@@ -347,7 +347,7 @@ fn mesh_patches(
     let mut per_vertex: Vec<Vec<f32>> = vec![Vec::new(); vertices.len()];
     let mut occluded = vec![true; vertices.len()];
     for q in rotations {
-        let vp = viewpoints(&options.views.directions, options.views.screen_up, q);
+        let vp = viewpoints(&options.views, q);
         let views = render_views(mesh, &frame, &vp);
         let vv = vertex_views(mesh, &views, vertices, &options.views);
         let grids: Vec<_> = views.iter().map(|v| sampler.grid(v)).collect();

@@ -258,16 +258,17 @@ pub struct Viewpoint {
     pub up_hint: Vec3,
 }
 
-/// The viewpoints of `directions` with `screen_up`, turned by `rotation` (identity for the
-/// standard views; a random rotation for augmented training views). Turning the views by R is
-/// the same as turning the mesh by R^-1.
-pub fn viewpoints(directions: &Directions, screen_up: ScreenUp, rotation: Quat) -> Vec<Viewpoint> {
-    directions
+/// The viewpoints of `views` (its directions, with its screen up), turned by `rotation`
+/// (identity for the standard views; a random rotation for augmented training views). Turning
+/// the views by R is the same as turning the mesh by R^-1.
+pub fn viewpoints(views: &ViewOptions, rotation: Quat) -> Vec<Viewpoint> {
+    views
+        .directions
         .unit_vectors()
         .into_iter()
         .map(|d| Viewpoint {
             direction: rotation * d,
-            up_hint: rotation * screen_up.hint(d),
+            up_hint: rotation * views.screen_up.hint(d),
         })
         .collect()
 }
@@ -383,7 +384,11 @@ mod tests {
     /// Screen up of each view of `up_axis`-up meshes under `screen_up`, in mesh coordinates.
     fn screen_ups(up_axis: crate::pose::Up, screen_up: ScreenUp) -> Vec<(Vec3, Vec3)> {
         let turn = up_axis.to_z().inverse();
-        viewpoints(&Directions::Cube14, screen_up, turn)
+        let views = ViewOptions {
+            screen_up,
+            ..ViewOptions::default()
+        };
+        viewpoints(&views, turn)
             .into_iter()
             .map(|v| {
                 let c = Camera::new(Vec3::ZERO, v.direction, v.up_hint, 1.0, 8, 8);

@@ -182,7 +182,7 @@ mod tests {
         let m = Mesh::new(p, f, None).unwrap();
         let o = ViewOptions::default();
         let frame = Frame::new(&m, &o).unwrap();
-        let vp = viewpoints(&o.directions, o.screen_up, Quat::IDENTITY);
+        let vp = viewpoints(&o, Quat::IDENTITY);
         let views = render_views(&m, &frame, &vp);
         let front = &views[4]; // +Z
         let back = &views[5]; // -Z
@@ -213,11 +213,7 @@ mod tests {
         for m in [testmeshes::icosphere(Vec3::ZERO, 30.0, 3), cube(20.0, 6)] {
             let o = ViewOptions::default();
             let frame = Frame::new(&m, &o).unwrap();
-            let views = render_views(
-                &m,
-                &frame,
-                &viewpoints(&o.directions, o.screen_up, Quat::IDENTITY),
-            );
+            let views = render_views(&m, &frame, &viewpoints(&o, Quat::IDENTITY));
             let vv = vertex_views(&m, &views, &all(m.positions.len()), &o);
             for i in 0..m.positions.len() {
                 assert!(
@@ -260,11 +256,7 @@ mod tests {
         m.faces.push([n, n + 1, n + 2]);
         let o = ViewOptions::default();
         let frame = Frame::new(&m, &o).unwrap();
-        let views = render_views(
-            &m,
-            &frame,
-            &viewpoints(&o.directions, o.screen_up, Quat::IDENTITY),
-        );
+        let views = render_views(&m, &frame, &viewpoints(&o, Quat::IDENTITY));
         let vv = vertex_views(&m, &views, &[n], &o);
         assert_eq!(vv.of(0).len(), 3);
         assert!(vv.of(0).iter().all(|s| s.occluded));
