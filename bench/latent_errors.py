@@ -2,8 +2,9 @@
 """Where a model's pairwise errors sit on the generated data (issue 4's error analysis).
 
 For every `more` comparison of data/MOD/rankings.jsonl, compares the model's per-vertex saliency
-(`tactile saliency --blend-iterations 0`, the unblended mean over views that `tactile eval`
-scores) with the simulated crowd's latent saliency (data/MOD/meshes/*.latent.csv, written by
+(`tactile saliency --blend-iterations 0`, the unblended mean over views; with `--blended`, the
+map blended as the model file says, which `tactile eval` scores) with the simulated crowd's
+latent saliency (data/MOD/meshes/*.latent.csv, written by
 `make data`), and prints the share of pairs ranked the wrong way by latent gap, within a part
 against across parts, and per family by part pair.
 
@@ -20,6 +21,8 @@ def main():
     ap.add_argument("--modality", required=True, choices=["grasp", "press", "touch"])
     ap.add_argument("--model", required=True, help="a model file, or grasp/press/touch")
     ap.add_argument("--top", type=int, default=6, help="part pairs listed per family")
+    ap.add_argument("--blended", action="store_true",
+                    help="score the model's blended map instead of the vertices alone")
     a = ap.parse_args()
     base = os.path.join(a.data, a.modality)
     if not os.path.exists(os.path.join(base, "rankings.jsonl")):
@@ -36,8 +39,9 @@ def main():
             latent[mesh] = [float(r[0]) for r in rows]
             part[mesh] = [r[1] for r in rows]
             out = os.path.join(tmp, stem + ".csv")
+            blend = [] if a.blended else ["--blend-iterations", "0"]
             subprocess.run([a.tactile, "-q", "saliency", os.path.join(base, mesh), "--model",
-                            a.model, "--blend-iterations", "0", "-o", out], check=True)
+                            a.model, *blend, "-o", out], check=True)
             with open(out) as f:
                 sal[mesh] = [float(r[3]) for r in list(csv.reader(f))[1:]]
 

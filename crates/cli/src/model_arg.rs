@@ -245,9 +245,17 @@ impl LoadedModel {
                 "blending".into(),
                 match m.blend {
                     Some(b) if b.radius.is_some() => format!(
-                        "one-ring passes spreading each value over {}% of the bounding-box diagonal (weight {})",
+                        "one-ring passes spreading each value over {}% of the bounding-box diagonal (weight {}){}",
                         (1000.0 * b.radius.unwrap_or(0.0)).round() / 10.0,
-                        b.neighbour_weight
+                        b.neighbour_weight,
+                        match b.crease {
+                            Some(c) if c.share > 0.0 => format!(
+                                ", {}% of the map from the same passes stopped at creases of {} degrees",
+                                (1000.0 * c.share).round() / 10.0,
+                                c.angle_deg
+                            ),
+                            _ => String::new(),
+                        }
                     ),
                     Some(b) => format!(
                         "{} one-ring passes (weight {})",

@@ -191,6 +191,88 @@ fn a_blend_radius_scores_the_blended_map_and_travels_in_the_model() {
     assert!(!out.status.success());
 }
 
+/// A crease setting travels in the model file like the radius: `tactile saliency` uses it,
+/// `--blend-crease-deg 0` turns it off and gives the plain blend, and bad values are refused
+/// with the flag named.
+#[test]
+fn a_crease_blend_travels_in_the_model_and_can_be_turned_off() {
+    let rankings = data().join("touch/rankings.jsonl");
+    let r = rankings.to_str().unwrap();
+    let plain = data().join("crease-plain.model.json");
+    let creased = data().join("crease.model.json");
+    for (model, extra) in [
+        (&plain, &[][..]),
+        (&creased, &["--blend-crease-deg", "30"][..]),
+    ] {
+        let mut args = vec![
+            "train",
+            r,
+            "-o",
+            model.to_str().unwrap(),
+            "--blend-radius",
+            "0.2",
+        ];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(TRAIN_FAST);
+        ok(&tactile(&args));
+    }
+    let file: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&creased).unwrap()).unwrap();
+    assert_eq!(file["blend"]["crease"]["angle_deg"].as_f64(), Some(30.0));
+    assert_eq!(file["blend"]["crease"]["share"].as_f64(), Some(0.5));
+    let file: serde_json::Value = serde_json::from_slice(&std::fs::read(&plain).unwrap()).unwrap();
+    assert!(file["blend"].get("crease").is_none(), "{}", file["blend"]);
+    let mesh = std::fs::read_dir(data().join("touch/meshes"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.extension().is_some_and(|e| e == "obj"))
+        .unwrap();
+    let m = mesh.to_str().unwrap();
+    let run = |model: &std::path::Path, extra: &[&str]| -> Vec<f64> {
+        let mut args = vec!["saliency", m, "--model", model.to_str().unwrap(), "-q"];
+        args.extend_from_slice(extra);
+        ok(&tactile(&args))
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').nth(3).unwrap().parse().unwrap())
+            .collect()
+    };
+    // The two trainings differ only in the recorded blend, so their raw maps agree.
+    let with = run(&creased, &[]);
+    let without = run(&plain, &[]);
+    assert_ne!(
+        with, without,
+        "a statue has creases for the blend to stop at"
+    );
+    assert_eq!(run(&creased, &["--blend-crease-deg", "0"]), without);
+    assert_eq!(run(&plain, &["--blend-crease-deg", "30"]), with);
+    assert_eq!(run(&creased, &["--blend-crease-share", "0"]), without);
+    for (flag, value) in [("--blend-crease-deg", "200"), ("--blend-crease-share", "2")] {
+        let out = tactile(&[
+            "saliency",
+            m,
+            "--model",
+            creased.to_str().unwrap(),
+            flag,
+            value,
+        ]);
+        assert!(!out.status.success());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(flag), "{err}");
+    }
+    // Without a radius there is nothing to stop at creases: refused at training.
+    let mut args = vec![
+        "train",
+        r,
+        "-o",
+        "unused.model.json",
+        "--blend-crease-deg",
+        "30",
+    ];
+    args.extend_from_slice(TRAIN_FAST);
+    assert!(!tactile(&args).status.success());
+}
+
 #[test]
 fn cross_validation_writes_both_tables_and_a_usable_ranksvm_model() {
     let rankings = data().join("touch/rankings.jsonl");

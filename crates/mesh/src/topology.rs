@@ -143,7 +143,18 @@ impl Rows {
 
     #[inline]
     pub fn row(&self, r: usize) -> &[u32] {
-        &self.values[self.offsets[r] as usize..self.offsets[r + 1] as usize]
+        &self.values[self.span(r)]
+    }
+
+    /// Where row `r` lies among all rows' values (for data kept beside them, one per value).
+    #[inline]
+    pub fn span(&self, r: usize) -> std::ops::Range<usize> {
+        self.offsets[r] as usize..self.offsets[r + 1] as usize
+    }
+
+    /// The number of values in all rows.
+    pub fn value_count(&self) -> usize {
+        self.values.len()
     }
 
     pub fn len(&self) -> usize {

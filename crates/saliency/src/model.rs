@@ -21,8 +21,9 @@
 //! ```
 //!
 //! `blend` (optional) is the blending the model is meant to be used with (chosen with it, by
-//! held-out error; `tactile train --blend-radius`): inference uses it unless told otherwise, and
-//! the paper's two one-ring passes where a file has none.
+//! held-out error; `tactile train --blend-radius`, and `--blend-crease-deg` for the optional
+//! `"crease": {"angle_deg": 30.0, "share": 0.5}` in it): inference uses it unless told otherwise,
+//! and the paper's two one-ring passes where a file has none.
 //!
 //! Reading checks the format name and version first (so a file from a future version says so
 //! instead of failing on a missing field), then the network's shape against its sizes and the
@@ -245,6 +246,10 @@ impl Model {
         if self.modality.trim().is_empty() {
             return Err(ModelError::Damaged("the modality is empty".into()));
         }
+        if let Some(c) = self.blend.and_then(|b| b.crease) {
+            c.check()
+                .map_err(|e| ModelError::Damaged(format!("its blend: {e}")))?;
+        }
         for (l, layer) in n.layers.iter().enumerate() {
             if let Some(i) = layer.weights.iter().position(|w| !w.is_finite()) {
                 return Err(ModelError::NonFinite {
@@ -323,6 +328,20 @@ mod tests {
         let back = Model::from_bytes(&blended.to_bytes()).unwrap();
         assert_eq!(back.blend, blended.blend);
         assert_eq!(back.to_bytes(), blended.to_bytes());
+        assert!(!String::from_utf8_lossy(&back.to_bytes()).contains("crease"));
+        // A crease setting travels too, and one out of range is refused on reading.
+        let mut creased = blended.clone();
+        creased.blend.as_mut().unwrap().crease = Some(crate::blend::Crease::PROFILE);
+        let back = Model::from_bytes(&creased.to_bytes()).unwrap();
+        assert_eq!(back.blend, creased.blend);
+        creased.blend.as_mut().unwrap().crease = Some(crate::blend::Crease {
+            angle_deg: 30.0,
+            share: 1.5,
+        });
+        let err = Model::from_bytes(&creased.to_bytes())
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("crease share 1.5"), "{err}");
     }
 
     #[test]

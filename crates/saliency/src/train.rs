@@ -175,6 +175,9 @@ impl TrainOptions {
                 "blend radius {r}: give a share of the bounding-box diagonal, 0 or more (0.08 is 8%)"
             ));
         }
+        if let Some(c) = self.blend.and_then(|b| b.crease) {
+            c.check().map_err(SaliencyError::Options)?;
+        }
         if !(self.final_lr_fraction > 0.0 && self.final_lr_fraction <= 1.0) {
             return Err(SaliencyError::Options(format!(
                 "final learning-rate fraction {}: give a number in (0, 1]",

@@ -10,7 +10,7 @@ use crate::ui::Ui;
 use anyhow::Result;
 use clap::ValueEnum;
 use mesh::Attributes;
-use saliency::blend::BlendOptions;
+use saliency::blend::{BlendOptions, Crease};
 use saliency::rank::Mapping;
 use saliency::{InferOptions, VertexSaliency};
 use std::io::Write;
@@ -47,6 +47,13 @@ pub struct Args {
     /// [default: the model's blending].
     #[arg(long, value_name = "SHARE")]
     pub blend_radius: Option<f32>,
+    /// Mix in a blend that stops at creases this many degrees sharp (0: plain blending only)
+    /// [default: the model's blending].
+    #[arg(long, value_name = "DEG")]
+    pub blend_crease_deg: Option<f32>,
+    /// That blend's share of the map, in [0, 1] [default: the model's, else 0.5].
+    #[arg(long, value_name = "SHARE")]
+    pub blend_crease_share: Option<f32>,
     /// How values are mapped to [0, 1] (both keep the order).
     #[arg(long, value_enum, default_value_t = MappingArg::Minmax)]
     pub mapping: MappingArg,
@@ -96,6 +103,20 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
             "--blend-radius {r}: give a share of the bounding-box diagonal, 0 or more (0.08 is 8%)"
         )));
     }
+    if let Some(d) = args.blend_crease_deg
+        && !(0.0..=180.0).contains(&d)
+    {
+        return Err(bad_input(format!(
+            "--blend-crease-deg {d}: give degrees in [0, 180] (0 turns the crease blend off)"
+        )));
+    }
+    if let Some(c) = args.blend_crease_share
+        && !(0.0..=1.0).contains(&c)
+    {
+        return Err(bad_input(format!(
+            "--blend-crease-share {c}: give a number in [0, 1]"
+        )));
+    }
     let (model, model_path) = load_model(&args.model)?;
     let input = load_mesh(&args.mesh, args.units.units, ui)?;
     // Any blending flag replaces the model's blending; the others keep their defaults.
@@ -104,9 +125,22 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
         AnyModel::Linear(_) => None,
     }
     .unwrap_or_default();
+    let crease = match (args.blend_crease_deg, args.blend_crease_share) {
+        (Some(0.0), _) => None,
+        (Some(angle_deg), share) => Some(Crease {
+            angle_deg,
+            share: share
+                .or(own.crease.map(|c| c.share))
+                .unwrap_or(Crease::PROFILE.share),
+        }),
+        (None, Some(share)) => own.crease.map(|c| Crease { share, ..c }),
+        (None, None) => own.crease,
+    };
     let blend = (args.blend_iterations.is_some()
         || args.blend_weight.is_some()
-        || args.blend_radius.is_some())
+        || args.blend_radius.is_some()
+        || args.blend_crease_deg.is_some()
+        || args.blend_crease_share.is_some())
     .then(|| BlendOptions {
         iterations: args
             .blend_iterations
@@ -117,6 +151,7 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
         } else {
             args.blend_radius.or(own.radius)
         },
+        crease,
     });
     let options = InferOptions {
         blend,

@@ -8,7 +8,7 @@ use crate::rankings_input::{LoadedRankings, load_rankings};
 use crate::ui::Ui;
 use anyhow::{Context, Result};
 use clap::ValueEnum;
-use saliency::blend::BlendOptions;
+use saliency::blend::{BlendOptions, Crease};
 use saliency::loss::LossOptions;
 use saliency::patches::PatchOptions;
 use saliency::train::{build_pool, first_pass_pairs, train};
@@ -154,6 +154,20 @@ pub struct TrainSettings {
     /// two one-ring passes, and eval scores the vertices alone].
     #[arg(long, value_name = "SHARE")]
     pub blend_radius: Option<f32>,
+    /// With --blend-radius: mix in a blend that stops at creases, where neighbours' normals are
+    /// this many degrees apart or more (no pull at all), so values do not run round the rim of a
+    /// thin wall or over the edge of a base (not in the paper) [default: none].
+    #[arg(long, value_name = "DEG", requires = "blend_radius")]
+    pub blend_crease_deg: Option<f32>,
+    /// With --blend-crease-deg: that blend's share of the map, in [0, 1]; the plain blend has
+    /// the rest.
+    #[arg(
+        long,
+        value_name = "SHARE",
+        default_value_t = Crease::PROFILE.share,
+        requires = "blend_crease_deg"
+    )]
+    pub blend_crease_share: f32,
 }
 
 #[derive(clap::Args, Debug)]
@@ -288,6 +302,10 @@ impl TrainSettings {
             seed: a.seed,
             blend: a.blend_radius.map(|r| BlendOptions {
                 radius: Some(r),
+                crease: a.blend_crease_deg.map(|angle_deg| Crease {
+                    angle_deg,
+                    share: a.blend_crease_share,
+                }),
                 ..BlendOptions::default()
             }),
             ..TrainOptions::default()
