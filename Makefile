@@ -149,12 +149,27 @@ data: build
 # held out against 5.7% without (one seed each: the seeds alone move it 5.7-6.6%, README).
 # Press takes the 16 view pairs too: held out 7.8% -> 4.2% (383 pairs), Table 1 6.3% -> 6.3% by
 # comparison and 9.7% -> 9.2% by mesh, real AUC 0.966 -> 0.970.
+# Grasp's blend stops half at creases (`--blend-crease-deg 30`: the map is the mean of the plain
+# blend and one in which neighbours whose normals are 30 degrees apart or more do not pull; not
+# in the paper). The plain 0.15 blend ran the desk lamp's arm and base over the base's edge onto
+# its underside and the shade's inside onto its outside: on its own training pairs the profile
+# was 10.9% wrong on the desk lamp (2.5% on its vertices unblended). Chosen on the held-out fifth
+# (`make held-out`, the seed 1 and 2 models scored each way; the blend does not change the
+# networks): plain 4.6% and 4.2% (the desk lamp 15 and 12, the watch 7 and 8), all
+# crease-stopped at 30 degrees 4.7% and 5.0% (desk lamp 5 and 2, watch 11 and 13), half and half
+# at 30 degrees 4.6% and 3.8% (desk lamp 6 and 4, watch 10 and 9), at 45 degrees 4.3% and 4.1%
+# (desk lamp 11 and 9), 70% crease-stopped 4.6% and 4.4%, a floor of 0.1 or 0.3 under the pull
+# 4.2%/4.2% and 4.2%/3.9% with the desk lamp at 8-10, radius 0.2 with it 5.0% and 4.5%. Press
+# (radius 0.05) gains nothing from it (3.4%/3.9% plain, 3.4%/3.7% half at 45 degrees) and
+# keeps the plain blend. Table 1, grasp: 5.2% -> 4.6% by comparison (bottle 6.4 -> 4.7, desk
+# lamp 8.6 -> 5.2, teapot 8.9 -> 8.0, watch 7.4 -> 7.6), 7.9% -> 7.4% by mesh; real AUC grasp
+# 0.998 -> 0.993 (the ContactDB hammer 0.984 -> 0.950).
 TRAIN_FLAGS := --optimizer adam --lr 3e-4 --seed 1
 PROFILE_FLAGS := $(TRAIN_FLAGS) --pose auto-up
 CONTEXT_FLAGS := --context-window-px 300 --context-stride-px 20
 NETWORK_FLAGS := --hidden 200,200,100,50 --view-pairs 16
 VIEW_FLAGS := --screen-up up
-GRASP_FLAGS := $(PROFILE_FLAGS) $(NETWORK_FLAGS) $(VIEW_FLAGS) --passes 100 --rotations 2 $(CONTEXT_FLAGS) --depth-gain 4 --position-inputs --axis-inputs --blend-radius 0.15
+GRASP_FLAGS := $(PROFILE_FLAGS) $(NETWORK_FLAGS) $(VIEW_FLAGS) --passes 100 --rotations 2 $(CONTEXT_FLAGS) --depth-gain 4 --position-inputs --axis-inputs --blend-radius 0.15 --blend-crease-deg 30
 PRESS_FLAGS := $(TRAIN_FLAGS) $(NETWORK_FLAGS) $(VIEW_FLAGS) --passes 200 --pose auto-up-flat --rotations 2 --depth-gain 4 --position-inputs --up-inputs --axis-inputs --blend-radius 0.05
 TOUCH_FLAGS := $(PROFILE_FLAGS) $(NETWORK_FLAGS) $(VIEW_FLAGS) --passes 200 --rotations 6 $(CONTEXT_FLAGS) --up-inputs
 profiles: build
