@@ -81,6 +81,46 @@ const FAST: &[&str] = &[
     "1",
 ];
 
+/// Trains a deep model on the touch rankings into `model` with the fast settings and `extra`.
+fn train_touch(model: &Path, extra: &[&str]) {
+    let rankings = data().join("touch/rankings.jsonl");
+    let mut args = vec![
+        "train",
+        rankings.to_str().unwrap(),
+        "-o",
+        model.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    args.extend_from_slice(TRAIN_FAST);
+    ok(&tactile(&args));
+}
+
+/// The first touch mesh of the data set.
+fn touch_mesh() -> PathBuf {
+    std::fs::read_dir(data().join("touch/meshes"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.extension().is_some_and(|e| e == "obj"))
+        .unwrap()
+}
+
+/// `tactile saliency MESH --model MODEL EXTRA`: the saliency column of its CSV.
+fn saliency_of(mesh: &Path, model: &Path, extra: &[&str]) -> Vec<f64> {
+    let mut args = vec![
+        "saliency",
+        mesh.to_str().unwrap(),
+        "--model",
+        model.to_str().unwrap(),
+        "-q",
+    ];
+    args.extend_from_slice(extra);
+    ok(&tactile(&args))
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(3).unwrap().parse().unwrap())
+        .collect()
+}
+
 /// With a blend radius the deep ranking is scored on the blended map of every mesh: the same
 /// held-out pairs are scored, the table says how, and a model trained with the radius carries
 /// it into `tactile saliency`, whose map it smooths.
@@ -138,33 +178,12 @@ fn a_blend_radius_scores_the_blended_map_and_travels_in_the_model() {
     assert_eq!(totals[0], totals[1]);
     // Trained with the radius, the model file carries it, and saliency uses it.
     let model = data().join("blended.model.json");
-    let mut args = vec![
-        "train",
-        r,
-        "-o",
-        model.to_str().unwrap(),
-        "--blend-radius",
-        "0.1",
-    ];
-    args.extend_from_slice(TRAIN_FAST);
-    ok(&tactile(&args));
+    train_touch(&model, &["--blend-radius", "0.1"]);
     let file: serde_json::Value = serde_json::from_slice(&std::fs::read(&model).unwrap()).unwrap();
     assert_eq!(file["blend"]["radius"].as_f64().unwrap() as f32, 0.1);
-    let mesh = std::fs::read_dir(data().join("touch/meshes"))
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .find(|p| p.extension().is_some_and(|e| e == "obj"))
-        .unwrap();
+    let mesh = touch_mesh();
     let m = mesh.to_str().unwrap();
-    let run = |extra: &[&str]| -> Vec<f64> {
-        let mut args = vec!["saliency", m, "--model", model.to_str().unwrap(), "-q"];
-        args.extend_from_slice(extra);
-        ok(&tactile(&args))
-            .lines()
-            .skip(1)
-            .map(|l| l.split(',').nth(3).unwrap().parse().unwrap())
-            .collect()
-    };
+    let run = |extra: &[&str]| saliency_of(&mesh, &model, extra);
     let own = run(&[]);
     let paper = run(&["--blend-iterations", "2"]);
     assert_eq!(own, run(&["--blend-radius", "0.1"]));
@@ -196,47 +215,22 @@ fn a_blend_radius_scores_the_blended_map_and_travels_in_the_model() {
 /// with the flag named.
 #[test]
 fn a_crease_blend_travels_in_the_model_and_can_be_turned_off() {
-    let rankings = data().join("touch/rankings.jsonl");
-    let r = rankings.to_str().unwrap();
     let plain = data().join("crease-plain.model.json");
     let creased = data().join("crease.model.json");
-    for (model, extra) in [
-        (&plain, &[][..]),
-        (&creased, &["--blend-crease-deg", "30"][..]),
-    ] {
-        let mut args = vec![
-            "train",
-            r,
-            "-o",
-            model.to_str().unwrap(),
-            "--blend-radius",
-            "0.2",
-        ];
-        args.extend_from_slice(extra);
-        args.extend_from_slice(TRAIN_FAST);
-        ok(&tactile(&args));
-    }
+    train_touch(&plain, &["--blend-radius", "0.2"]);
+    train_touch(
+        &creased,
+        &["--blend-radius", "0.2", "--blend-crease-deg", "30"],
+    );
     let file: serde_json::Value =
         serde_json::from_slice(&std::fs::read(&creased).unwrap()).unwrap();
     assert_eq!(file["blend"]["crease"]["angle_deg"].as_f64(), Some(30.0));
     assert_eq!(file["blend"]["crease"]["share"].as_f64(), Some(0.5));
     let file: serde_json::Value = serde_json::from_slice(&std::fs::read(&plain).unwrap()).unwrap();
     assert!(file["blend"].get("crease").is_none(), "{}", file["blend"]);
-    let mesh = std::fs::read_dir(data().join("touch/meshes"))
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .find(|p| p.extension().is_some_and(|e| e == "obj"))
-        .unwrap();
+    let mesh = touch_mesh();
     let m = mesh.to_str().unwrap();
-    let run = |model: &std::path::Path, extra: &[&str]| -> Vec<f64> {
-        let mut args = vec!["saliency", m, "--model", model.to_str().unwrap(), "-q"];
-        args.extend_from_slice(extra);
-        ok(&tactile(&args))
-            .lines()
-            .skip(1)
-            .map(|l| l.split(',').nth(3).unwrap().parse().unwrap())
-            .collect()
-    };
+    let run = |model: &Path, extra: &[&str]| saliency_of(&mesh, model, extra);
     // The two trainings differ only in the recorded blend, so their raw maps agree.
     let with = run(&creased, &[]);
     let without = run(&plain, &[]);
@@ -261,9 +255,10 @@ fn a_crease_blend_travels_in_the_model_and_can_be_turned_off() {
         assert!(err.contains(flag), "{err}");
     }
     // Without a radius there is nothing to stop at creases: refused at training.
+    let rankings = data().join("touch/rankings.jsonl");
     let mut args = vec![
         "train",
-        r,
+        rankings.to_str().unwrap(),
         "-o",
         "unused.model.json",
         "--blend-crease-deg",
@@ -271,6 +266,18 @@ fn a_crease_blend_travels_in_the_model_and_can_be_turned_off() {
     ];
     args.extend_from_slice(TRAIN_FAST);
     assert!(!tactile(&args).status.success());
+    // A share alone, for a model whose blend has no crease to share out: refused, not ignored.
+    let out = tactile(&[
+        "saliency",
+        m,
+        "--model",
+        plain.to_str().unwrap(),
+        "--blend-crease-share",
+        "0.3",
+    ]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--blend-crease-deg"), "{err}");
 }
 
 #[test]

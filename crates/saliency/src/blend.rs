@@ -162,6 +162,7 @@ pub fn blend_one_ring(mesh: &Mesh, values: &[f32], options: &BlendOptions) -> Ve
 
 /// Each one-ring neighbour's pull (aligned with `rings.values`): 1 for parallel vertex normals,
 /// falling linearly in the cosine to 0 at `angle_deg` apart; 1 where either normal is missing.
+/// Never NaN, even for an angle so small that the cosine rounds to 1.
 fn crease_pulls(mesh: &Mesh, rings: &Rows, angle_deg: f32) -> Vec<f32> {
     let normals = vertex_normals(mesh);
     let floor = (angle_deg.clamp(f32::MIN_POSITIVE, 180.0) as f64)
@@ -171,10 +172,13 @@ fn crease_pulls(mesh: &Mesh, rings: &Rows, angle_deg: f32) -> Vec<f32> {
     for v in 0..normals.len() {
         for (pull, &u) in pulls[rings.span(v)].iter_mut().zip(rings.row(v)) {
             let (a, b) = (normals[v], normals[u as usize]);
-            *pull = if a == glam::Vec3::ZERO || b == glam::Vec3::ZERO {
+            let d = a.dot(b) as f64;
+            *pull = if a == glam::Vec3::ZERO || b == glam::Vec3::ZERO || d >= 1.0 {
                 1.0
+            } else if d <= floor {
+                0.0
             } else {
-                ((a.dot(b) as f64 - floor) / (1.0 - floor)).clamp(0.0, 1.0) as f32
+                ((d - floor) / (1.0 - floor)) as f32
             };
         }
     }
@@ -378,6 +382,28 @@ mod tests {
             a.iter().zip(&v).any(|(x, y)| (x - y).abs() > 0.01),
             "the blend does blend"
         );
+    }
+
+    /// An angle so small that its cosine rounds to 1 passes the range check: every pull is then
+    /// 0 or 1, never NaN, and the map stays finite.
+    #[test]
+    fn a_tiny_crease_angle_gives_a_finite_map() {
+        let (m, v) = slab();
+        let tiny = Crease {
+            angle_deg: 1e-20,
+            share: 1.0,
+        };
+        assert!(tiny.check().is_ok());
+        let b = blend_one_ring(
+            &m,
+            &v,
+            &BlendOptions {
+                radius: Some(0.2),
+                crease: Some(tiny),
+                ..BlendOptions::default()
+            },
+        );
+        assert!(b.iter().all(|x| x.is_finite()));
     }
 
     #[test]

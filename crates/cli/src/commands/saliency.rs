@@ -133,7 +133,15 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
                 .or(own.crease.map(|c| c.share))
                 .unwrap_or(Crease::PROFILE.share),
         }),
-        (None, Some(share)) => own.crease.map(|c| Crease { share, ..c }),
+        (None, Some(share)) => match own.crease {
+            Some(c) => Some(Crease { share, ..c }),
+            None => {
+                return Err(bad_input(format!(
+                    "--blend-crease-share {share}: {} blends without a crease; give --blend-crease-deg too",
+                    model_path.display()
+                )));
+            }
+        },
         (None, None) => own.crease,
     };
     let blend = (args.blend_iterations.is_some()
