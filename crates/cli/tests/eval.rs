@@ -335,11 +335,7 @@ fn cross_validation_writes_both_tables_and_a_usable_ranksvm_model() {
     assert!(newton["steps"].as_u64().unwrap() < 20, "{newton}");
     // The RankSVM model scores a mesh through --model like a deep model.
     let model = out_dir.join("ranksvm.model.json");
-    let mesh = std::fs::read_dir(data().join("touch/meshes"))
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .find(|p| p.extension().is_some_and(|e| e == "obj"))
-        .unwrap();
+    let mesh = touch_mesh();
     let csv = data().join("ranksvm.csv");
     ok(&tactile(&[
         "saliency",
@@ -370,22 +366,9 @@ fn cross_validation_writes_both_tables_and_a_usable_ranksvm_model() {
 fn ndcg_scores_a_model_against_ranked_points_and_checks_the_file() {
     // Train a tiny deep model on the touch data, then rank 6 points of one mesh by its latent
     // saliency (the ground truth the crowd answered from).
-    let rankings = data().join("touch/rankings.jsonl");
     let model = data().join("touch-tiny.model.json");
-    let mut args = vec![
-        "train",
-        rankings.to_str().unwrap(),
-        "-o",
-        model.to_str().unwrap(),
-    ];
-    args.extend_from_slice(TRAIN_FAST);
-    ok(&tactile(&args));
-    let meshes = data().join("touch/meshes");
-    let mesh = std::fs::read_dir(&meshes)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .find(|p| p.extension().is_some_and(|e| e == "obj"))
-        .unwrap();
+    train_touch(&model, &[]);
+    let mesh = touch_mesh();
     let latent_path = mesh.with_extension("latent.csv");
     let latent: Vec<f32> = std::fs::read_to_string(&latent_path)
         .unwrap()
