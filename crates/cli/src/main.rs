@@ -84,7 +84,7 @@ fn main() {
         Command::Crowd(a) => commands::crowd::run(a, &ui),
     };
     if let Err(err) = result {
-        eprintln!("error: {err:#}");
+        ui::say(&format!("error: {err:#}"));
         std::process::exit(errors::exit_code(&err));
     }
 }

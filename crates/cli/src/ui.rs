@@ -20,8 +20,13 @@ impl Ui {
     /// A one-line note on stderr (assumptions made, files written).
     pub fn note(&self, message: impl AsRef<str>) {
         if !self.quiet {
-            eprintln!("{}", message.as_ref());
+            say(message.as_ref());
         }
+    }
+
+    /// A warning on stderr, shown even with `--quiet` (something of the user's was changed).
+    pub fn warn(&self, message: impl AsRef<str>) {
+        say(&format!("warning: {}", message.as_ref()));
     }
 
     /// A progress sink for library stages.
@@ -40,6 +45,14 @@ impl Ui {
         };
         Bar { bar }
     }
+}
+
+/// One line on stderr. A reader that went away (`tactile ... 2>&1 | head -1`) must not stop the
+/// work, so a failed write is dropped: `eprintln!` panics there, and the outputs were never
+/// written.
+pub fn say(line: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr().lock(), "{line}");
 }
 
 pub struct Bar {

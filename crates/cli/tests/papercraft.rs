@@ -223,6 +223,44 @@ fn open_meshes_are_capped_and_say_so() {
     assert_eq!(report["papercraft"]["free_edges"], 0);
 }
 
+/// Regression: with stderr read by a reader that quits (`tactile papercraft ... 2>&1 | head
+/// -1`), the first note written after it quit panicked (exit 101) and no file was written.
+#[test]
+fn notes_to_a_closed_pipe_do_not_stop_the_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = write(dir.path(), "cup.obj", &sphere_obj(10, 16, true));
+    let sal = height_saliency(&mesh);
+    let out = dir.path().join("net");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_tactile"))
+        .args([
+            "papercraft",
+            &mesh,
+            "--units",
+            "mm",
+            "--saliency",
+            &sal,
+            "-o",
+        ])
+        .arg(&out)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("run tactile");
+    // The reader goes away before the command has read its mesh, so every note meets a closed
+    // pipe.
+    drop(child.stderr.take());
+    let status = child.wait().unwrap();
+    assert!(status.success(), "{status}");
+    assert!(out.join("report.json").exists());
+    assert!(
+        std::fs::read_dir(&out).unwrap().any(|e| e
+            .unwrap()
+            .path()
+            .extension()
+            .is_some_and(|x| x == "svg"))
+    );
+}
+
 #[test]
 fn bad_requests_exit_2_with_the_fix() {
     let dir = tempfile::tempdir().unwrap();

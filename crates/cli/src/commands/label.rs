@@ -124,13 +124,13 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
     let names: Vec<String> = session.meshes.iter().map(|m| m.name.clone()).collect();
     let started = label::start(session, &args.out)?;
     if let Some(cut) = &started.report.cut_off {
-        eprintln!(
-            "warning: {}: line {} was cut off ({} bytes; an earlier session crashed while saving it): skipped and removed, kept in {}",
+        ui.warn(format!(
+            "{}: line {} was cut off ({} bytes; an earlier session crashed while saving it): skipped and removed, kept in {}",
             args.out.display(),
             cut.line,
             cut.bytes,
             cut.saved_to.display()
-        );
+        ));
     }
     let existing: usize = started.existing.iter().sum();
     if existing > 0 {
