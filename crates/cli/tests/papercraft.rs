@@ -367,3 +367,66 @@ fn bad_requests_exit_2_with_the_fix() {
         "no partial output"
     );
 }
+
+/// Regression: a mesh of 3 faces kept open, with no `--faces` given, was refused as "asked for 3
+/// faces", a request the user never made.
+#[test]
+fn a_mesh_too_small_names_its_size_not_a_request() {
+    let dir = tempfile::tempdir().unwrap();
+    let open = "v 0 0 0\nv 10 0 0\nv 0 10 0\nv 0 0 10\nf 1 3 2\nf 1 2 4\nf 2 3 4\n";
+    let mesh = write(dir.path(), "corner.obj", open);
+    let sal = height_saliency(&mesh);
+    let out = dir.path().join("net");
+    let r = tactile(&[
+        "papercraft",
+        &mesh,
+        "--units",
+        "mm",
+        "--keep-holes",
+        "--saliency",
+        &sal,
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(r.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(
+        err.contains("has only 3 faces") && !err.contains("asked for"),
+        "{err}"
+    );
+}
+
+/// Regression: a mesh with nothing to simplify was reported as "simplified 4 -> 8 faces", and the
+/// free rims left by splitting an edge of four faces told the user to drop a `--keep-holes`
+/// they had not given.
+#[test]
+fn notes_say_what_happened_when_nothing_is_simplified_and_sheets_stay_open() {
+    let dir = tempfile::tempdir().unwrap();
+    // Four triangles round one edge (from (0,0,0) to (10,0,0)).
+    let fan = "v 0 0 0\nv 10 0 0\nv 0 10 0\nv 0 0 10\nv 0 0 -10\nv 5 5 5\n\
+               f 1 2 3\nf 1 2 4\nf 1 2 5\nf 1 2 6\n";
+    let mesh = write(dir.path(), "fan.obj", fan);
+    let sal = height_saliency(&mesh);
+    let out = dir.path().join("net");
+    let r = tactile(&[
+        "papercraft",
+        &mesh,
+        "--units",
+        "mm",
+        "--saliency",
+        &sal,
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(r.status.success(), "{err}");
+    assert!(
+        err.contains("not simplified: all") && !err.contains("simplified 4 ->"),
+        "{err}"
+    );
+    assert!(
+        err.contains("free edges stay open") && err.contains("edges with more than two faces"),
+        "{err}"
+    );
+    assert!(!err.contains("drop --keep-holes"), "{err}");
+}

@@ -172,6 +172,15 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
         Err(SimplifyError::MoreThanInput { available, .. })
             if args.faces.is_none() && args.max_error_mm.is_none() =>
         {
+            // Fewer faces than the default target: keep them all (the user asked for no count,
+            // so a mesh too small for a paper model is its own error, not "asked for 3").
+            if available < 4 {
+                return Err(bad_input(format!(
+                    "{}: the mesh has only {available} faces after repair{}; a closed paper model needs at least 4",
+                    args.mesh.display(),
+                    if args.keep_holes { " (with --keep-holes: drop it to cap holes)" } else { "" }
+                )));
+            }
             sopts.target = Target::Faces(available);
             simplify_mesh(&input.mesh, carried.as_deref(), &sopts)
         }
@@ -189,13 +198,22 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
             sr.holes.added_faces
         ));
     }
-    ui.note(format!(
-        "simplified {} -> {} faces (deviation: max {:.3} mm, mean {:.3} mm)",
-        sr.input_faces,
-        sr.output_faces,
-        sr.deviation.map_or(0.0, |d| d.max_mm),
-        sr.deviation.map_or(0.0, |d| d.mean_mm)
-    ));
+    // Faces reach the decimation repaired and capped; when it removed none, say so rather
+    // than "simplified 4 -> 8".
+    if sr.output_faces < sr.repaired_faces + sr.holes.added_faces {
+        ui.note(format!(
+            "simplified {} -> {} faces (deviation: max {:.3} mm, mean {:.3} mm)",
+            sr.input_faces,
+            sr.output_faces,
+            sr.deviation.map_or(0.0, |d| d.max_mm),
+            sr.deviation.map_or(0.0, |d| d.mean_mm)
+        ));
+    } else {
+        ui.note(format!(
+            "not simplified: all {} faces kept",
+            sr.output_faces
+        ));
+    }
 
     let sal = match &source {
         SaliencySource::Model(_) => source.compute(&simplified.mesh, &args.mesh, ui)?,
@@ -255,10 +273,15 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
     }
     if r.free_edges > 0 {
         ui.note(format!(
-            "{}: {} free edges stay open: cut, with no tab or number (for example vertex pairs {:?} of simplified.obj); drop --keep-holes to cap holes",
+            "{}: {} free edges stay open: cut, with no tab or number (for example vertex pairs {:?} of simplified.obj); {}",
             args.mesh.display(),
             r.free_edges,
-            &r.free_edge_examples[..r.free_edge_examples.len().min(3)]
+            &r.free_edge_examples[..r.free_edge_examples.len().min(3)],
+            if args.keep_holes {
+                "drop --keep-holes to cap holes"
+            } else {
+                "they are rims of the sheets split off edges with more than two faces: remove the extra faces in a modeller to close them"
+            }
         ));
     }
     let names = papersvg::page_file_names(&net.drawing);
