@@ -88,8 +88,33 @@ pub fn check_readable(path: &Path) -> Result<()> {
     }
 }
 
-/// Reads, welds and converts a mesh to millimetres, telling the user which unit was assumed.
+/// Reads, welds and converts a mesh to millimetres, telling the user which unit was assumed, and
+/// refuses a mesh outside the sizes the core works at ([`mesh::check_extent`]).
 pub fn load_mesh(path: &Path, units: UnitsChoice, ui: &Ui) -> Result<Input> {
+    let input = load_mesh_any_size(path, units, ui)?;
+    check_size(&input).map_err(bad_input)?;
+    Ok(input)
+}
+
+/// Why `input` is outside the sizes the core works at, as the message to give, naming the file
+/// and the unit it was read in.
+pub fn check_size(input: &Input) -> std::result::Result<(), String> {
+    mesh::check_extent(&bounding_box(&input.mesh.positions)).map_err(|e| {
+        format!(
+            "{}: {e} (read as {}{})",
+            input.path.display(),
+            input.units.name(),
+            if input.units_guessed {
+                ", guessed from its size; --units says which"
+            } else {
+                ""
+            }
+        )
+    })
+}
+
+/// [`load_mesh`] without the size check, for `tactile info`, which reports on any mesh.
+pub fn load_mesh_any_size(path: &Path, units: UnitsChoice, ui: &Ui) -> Result<Input> {
     check_readable(path)?;
     let bytes = std::fs::read(path)
         .map_err(|e| bad_input(format!("{}: cannot read: {e}", path.display())))?;

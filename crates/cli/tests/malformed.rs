@@ -164,7 +164,7 @@ fn obj_infinite_coordinate() {
     bad(
         "inf.obj",
         b"v 0 0 0\nv 1 1e39 0\nv 0 1 0\nf 1 2 3\n",
-        &["line 2", "1e39"],
+        &["line 2", "1e39", "too large"],
     );
 }
 
@@ -318,4 +318,70 @@ fn an_unknown_unit_is_bad_usage() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("furlong"));
+}
+
+/// A closed tetrahedron `side` units across.
+fn tetrahedron(side: &str) -> String {
+    format!(
+        "v 0 0 0\nv {side} 0 0\nv 0 {side} 0\nv 0 0 {side}\nf 1 3 2\nf 1 4 3\nf 1 2 4\nf 2 3 4\n"
+    )
+}
+
+/// What broke: a tetrahedron 1e20 mm across was "a mesh with no extent (all vertices at one
+/// point)" to `saliency` and "every face was degenerate" to `papercraft` (its squared lengths
+/// leave single precision); a 1e-20 m one was "degenerate" too. Each is now refused by its size,
+/// with the unit it was read in.
+#[test]
+fn meshes_outside_the_working_sizes_are_refused_by_size_not_called_degenerate() {
+    let dir = tempfile::tempdir().unwrap();
+    for (side, needles) in [
+        ("1e20", ["1e20 mm across", "millimetres"]),
+        ("1e-20", ["1e-17 mm across", "metres"]),
+    ] {
+        let path = dir.path().join(format!("tet-{side}.obj"));
+        std::fs::write(&path, tetrahedron(side)).unwrap();
+        for command in [
+            vec!["saliency", "--model", "grasp", "-o"],
+            vec!["papercraft", "--model", "grasp", "--height-mm", "100", "-o"],
+        ] {
+            let out_path = dir.path().join(if command[0] == "saliency" {
+                format!("out-{side}.csv")
+            } else {
+                format!("out-{side}")
+            });
+            let out = tactile()
+                .args(&command)
+                .arg(&out_path)
+                .arg(&path)
+                .output()
+                .unwrap();
+            assert_bad_input(&out, &path, &needles);
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert!(
+                !err.contains("one point") && !err.contains("degenerate"),
+                "{err}"
+            );
+            assert!(
+                !out_path.exists(),
+                "{} wrote {}",
+                command[0],
+                out_path.display()
+            );
+        }
+    }
+}
+
+#[test]
+fn info_reports_on_a_mesh_outside_the_working_sizes_and_warns() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("huge.obj");
+    std::fs::write(&path, tetrahedron("1e20")).unwrap();
+    let out = tactile().arg("info").arg(&path).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    assert!(
+        err.contains("warning: ") && err.contains("1e20 mm across"),
+        "{err}"
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).contains("faces"));
 }

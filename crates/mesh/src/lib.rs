@@ -20,7 +20,7 @@ pub mod weld;
 
 pub use aabb::{Aabb, bounding_box};
 pub use glam::Vec3;
-pub use units::Units;
+pub use units::{ExtentError, Units, check_extent};
 
 use std::collections::BTreeMap;
 

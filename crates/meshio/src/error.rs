@@ -55,3 +55,20 @@ impl ReadError {
         }
     }
 }
+
+/// One coordinate of a text format: a number that single precision holds, or why not. Parsed
+/// as `f32` directly (rounding once, as before), and only a failure is looked at more closely.
+pub(crate) fn coordinate(tok: &str) -> Result<f32, String> {
+    let x: f32 = tok
+        .parse()
+        .map_err(|_| format!("`{tok}` is not a number"))?;
+    if x.is_finite() {
+        Ok(x)
+    } else if tok.parse::<f64>().is_ok_and(f64::is_finite) {
+        Err(format!(
+            "coordinate `{tok}` is too large: single precision holds up to 3.4e38 (scale the model down)"
+        ))
+    } else {
+        Err(format!("coordinate `{tok}` is not a finite number"))
+    }
+}

@@ -10,6 +10,7 @@
 //! mapped back to them by exact position. Vertex `i` of the result is the file's `v` line `i + 1`,
 //! except that exact duplicate positions share their first occurrence's index, as after welding.
 
+use crate::error::coordinate;
 use crate::{Format, ReadError};
 use glam::Vec3;
 use mesh::{Mesh, PartLabels};
@@ -52,16 +53,7 @@ fn prescan(bytes: &[u8]) -> Result<(&str, Vec<Vec3>), ReadError> {
                 let mut c = [0f32; 4];
                 let mut k = 0;
                 for tok in w.by_ref().take(4) {
-                    c[k] = tok.parse().map_err(|_| {
-                        ReadError::syntax(F, line_no, format!("`{tok}` is not a number"))
-                    })?;
-                    if !c[k].is_finite() {
-                        return Err(ReadError::syntax(
-                            F,
-                            line_no,
-                            format!("coordinate `{tok}` is not a finite number"),
-                        ));
-                    }
+                    c[k] = coordinate(tok).map_err(|m| ReadError::syntax(F, line_no, m))?;
                     k += 1;
                 }
                 if k < 3 {

@@ -1,5 +1,6 @@
 //! OFF (Object File Format): a counts line, vertices, then polygons (fan-triangulated).
 
+use crate::error::coordinate;
 use crate::{Format, ReadError};
 use glam::Vec3;
 use mesh::Mesh;
@@ -71,16 +72,7 @@ pub fn read_off(bytes: &[u8]) -> Result<Mesh, ReadError> {
             let tok = it
                 .next()
                 .ok_or_else(|| ReadError::syntax(F, n, "a vertex needs three coordinates"))?;
-            *slot = tok
-                .parse()
-                .map_err(|_| ReadError::syntax(F, n, format!("`{tok}` is not a number")))?;
-            if !slot.is_finite() {
-                return Err(ReadError::syntax(
-                    F,
-                    n,
-                    format!("coordinate `{tok}` is not a finite number"),
-                ));
-            }
+            *slot = coordinate(tok).map_err(|m| ReadError::syntax(F, n, m))?;
         }
         positions.push(Vec3::from_array(c));
     }

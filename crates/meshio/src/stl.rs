@@ -1,5 +1,6 @@
 //! STL, binary and ASCII (told apart by content: a binary file's size is 84 + 50 × its count).
 
+use crate::error::coordinate;
 use crate::{Format, ReadError};
 use glam::Vec3;
 use mesh::Mesh;
@@ -155,16 +156,7 @@ fn read_ascii(bytes: &[u8]) -> Result<Mesh, ReadError> {
                     let tok = w.next().ok_or_else(|| {
                         ReadError::syntax(F, line_no, "a vertex needs three coordinates")
                     })?;
-                    *slot = tok.parse().map_err(|_| {
-                        ReadError::syntax(F, line_no, format!("`{tok}` is not a number"))
-                    })?;
-                    if !slot.is_finite() {
-                        return Err(ReadError::syntax(
-                            F,
-                            line_no,
-                            format!("coordinate `{tok}` is not a finite number"),
-                        ));
-                    }
+                    *slot = coordinate(tok).map_err(|m| ReadError::syntax(F, line_no, m))?;
                 }
                 positions.push(Vec3::from_array(c));
                 if k == 2 {

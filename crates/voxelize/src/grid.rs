@@ -160,6 +160,19 @@ mod tests {
     }
 
     #[test]
+    fn a_count_past_u64_is_said_as_more_than_not_as_a_number() {
+        // 1e7 mm at 0.5 mm per voxel is 2e7 voxels a side, 8e21 in all: past u64::MAX.
+        let err = Grid::around(&cube(1e7), 0.5, 2, 64_000_000).unwrap_err();
+        let msg = err.to_string();
+        assert!(msg.contains("needs more than 1.8e19 voxels"), "{msg}");
+        assert!(!msg.contains(&u64::MAX.to_string()), "{msg}");
+        let VoxelError::TooManyVoxels { fits_mm, .. } = err else {
+            panic!("expected the cap to trip")
+        };
+        assert!(Grid::around(&cube(1e7), fits_mm, 2, 64_000_000).is_ok());
+    }
+
+    #[test]
     fn zero_negative_and_nan_sizes_are_refused() {
         for h in [0.0, -1.0, f32::NAN, f32::INFINITY] {
             assert!(matches!(

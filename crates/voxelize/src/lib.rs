@@ -69,8 +69,8 @@ pub enum VoxelError {
     #[error("voxel size {voxel_mm} mm: give a positive size in millimetres, such as 0.5")]
     BadVoxelSize { voxel_mm: f32 },
     #[error(
-        "at {voxel_mm} mm per voxel the mesh ({} x {} x {} mm) needs {voxels} voxels, more than the cap of {cap}: use a voxel size of {fits_mm} mm or more",
-        fmt_mm(size_mm[0]), fmt_mm(size_mm[1]), fmt_mm(size_mm[2])
+        "at {voxel_mm} mm per voxel the mesh ({} x {} x {} mm) needs {} voxels, more than the cap of {cap}: use a voxel size of {fits_mm} mm or more",
+        fmt_mm(size_mm[0]), fmt_mm(size_mm[1]), fmt_mm(size_mm[2]), fmt_count(*voxels)
     )]
     TooManyVoxels {
         voxels: u64,
@@ -112,6 +112,15 @@ pub enum VoxelError {
 
 fn fmt_mm(x: f32) -> String {
     format!("{:.1}", x)
+}
+
+/// A voxel count; the count saturates at `u64::MAX`, which is said as such, not as a number.
+fn fmt_count(voxels: u64) -> String {
+    if voxels == u64::MAX {
+        format!("more than {:.1e}", u64::MAX as f64)
+    } else {
+        voxels.to_string()
+    }
 }
 
 /// Which voxel centres are inside, with what the vote found.

@@ -1,6 +1,6 @@
 //! `tactile info MESH [--json]`
 
-use crate::input::{UnitsArg, load_mesh};
+use crate::input::{UnitsArg, check_size, load_mesh_any_size};
 use crate::ui::Ui;
 use anyhow::Result;
 use mesh::check::{CheckOptions, check_mesh};
@@ -18,7 +18,11 @@ pub struct Args {
 }
 
 pub fn run(args: Args, ui: &Ui) -> Result<()> {
-    let input = load_mesh(&args.mesh, args.units.units, ui)?;
+    // A mesh of any size is reported on; one the other commands would refuse is warned about.
+    let input = load_mesh_any_size(&args.mesh, args.units.units, ui)?;
+    if let Err(why) = check_size(&input) {
+        ui.warn(format!("{why}; the other commands refuse it"));
+    }
     let report = check_mesh(&input.mesh, &CheckOptions::default());
     if args.json {
         let out = serde_json::json!({
@@ -27,9 +31,6 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
             "units": input.units.symbol(),
             "units_guessed": input.units_guessed,
             "stored_vertices": input.stored_vertices,
-            "merged_duplicate_vertices": input.merged_duplicates,
-            "dropped_unreferenced_vertices": input.dropped_unreferenced,
-            "sha256": input.sha256,
             "merged_duplicate_vertices": input.merged_duplicates,
             "dropped_unreferenced_vertices": input.dropped_unreferenced,
             "sha256": input.sha256,
