@@ -368,6 +368,52 @@ fn bad_requests_exit_2_with_the_fix() {
     );
 }
 
+/// Regression: with `--tabs none` a page too small still blamed "its tabs" and offered "smaller
+/// tabs", and a scale from `--height-mm` was printed with 17 digits.
+#[test]
+fn a_page_too_small_names_tabs_only_when_there_are_tabs_and_a_short_scale() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = write(dir.path(), "ball.obj", &sphere_obj(8, 10, false));
+    let sal = height_saliency(&mesh);
+    let out = dir.path().join("net");
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "papercraft",
+            mesh.as_str(),
+            "--units",
+            "mm",
+            "--saliency",
+            sal.as_str(),
+            "--page",
+            "40x40",
+            "-o",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let r = tactile(&args);
+        assert_eq!(r.status.code(), Some(2), "{args:?}");
+        String::from_utf8_lossy(&r.stderr).into_owned()
+    };
+    let none = run(&["--tabs", "none", "--height-mm", "333.333"]);
+    assert!(none.contains("page is too small"), "{none}");
+    assert!(!none.contains("tabs"), "{none}");
+    let scale = none
+        .split("at scale ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .unwrap_or_else(|| panic!("no scale in: {none}"));
+    let digits = scale.chars().filter(|c| c.is_ascii_digit()).count();
+    assert!(
+        scale.parse::<f64>().is_ok() && digits <= 4,
+        "scale `{scale}` in: {none}"
+    );
+    let one = run(&[]);
+    assert!(
+        one.contains("with its tabs") && one.contains("or tabs"),
+        "{one}"
+    );
+}
+
 /// Regression: a mesh of 3 faces kept open, with no `--faces` given, was refused as "asked for 3
 /// faces", a request the user never made.
 #[test]

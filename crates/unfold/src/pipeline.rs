@@ -132,10 +132,15 @@ pub enum PapercraftError {
     #[error("the scale must be a positive number, not {0}")]
     BadScale(f64),
     #[error(
-        "the page is too small: at scale {scale} the largest face needs {need_w:.1} x {need_h:.1} mm with its tabs, but the printable area is {avail_w:.1} x {avail_h:.1} mm; use --scale {fit} or less (or a larger page, smaller margins or tabs)"
+        "the page is too small: at scale {} the largest face needs {need_w:.1} x {need_h:.1} mm{}, but the printable area is {avail_w:.1} x {avail_h:.1} mm; use --scale {fit} or less (or a larger page, smaller margins{})",
+        significant_3(*scale),
+        if *tabs { " with its tabs" } else { "" },
+        if *tabs { " or tabs" } else { "" }
     )]
     PageTooSmall {
         scale: f64,
+        /// Whether the need counts glue tabs.
+        tabs: bool,
         need_w: f64,
         need_h: f64,
         avail_w: f64,
@@ -306,6 +311,31 @@ fn face_clusters(
 }
 
 /// A scale factor with up to four significant decimals and no trailing zeros.
+/// `x` rounded down to three significant digits (a scale that still fits), 0 for none.
+fn round_down_3(x: f64) -> f64 {
+    if x > 0.0 {
+        let digits = 10f64.powf(x.log10().floor() - 2.0);
+        (x / digits).floor() * digits
+    } else {
+        0.0
+    }
+}
+
+/// `x` to three significant digits, for messages.
+fn significant_3(x: f64) -> String {
+    if x > 0.0 && x.is_finite() {
+        let decimals = (2.0 - x.log10().floor()).max(0.0) as usize;
+        let s = format!("{x:.decimals$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    } else {
+        format!("{x}")
+    }
+}
+
 fn trim_number(x: f64) -> String {
     let s = format!("{x:.4}");
     s.trim_end_matches('0').trim_end_matches('.').to_string()
@@ -418,19 +448,14 @@ pub fn papercraft(
     if let Some((fit, w, h)) = worst
         && (fit < 1.0 || avail_w <= 0.0 || avail_h <= 0.0)
     {
-        let s = scale * fit.max(0.0) * 0.999;
-        let digits = 10f64.powf(s.abs().log10().floor() - 2.0);
         return Err(PapercraftError::PageTooSmall {
             scale,
+            tabs: tab_h > 0.0,
             need_w: w + 2.0 * tab_h,
             need_h: h + 2.0 * tab_h,
             avail_w: pw,
             avail_h: ph,
-            fit: if s > 0.0 {
-                (s / digits).floor() * digits
-            } else {
-                0.0
-            },
+            fit: round_down_3(scale * fit.max(0.0) * 0.999),
         });
     }
 
@@ -597,11 +622,12 @@ pub fn papercraft(
     let (pages, placements) = layout(&outlines, &extra, &island_stock, stocks.stocks.len(), &page)
         .map_err(|e| PapercraftError::PageTooSmall {
             scale,
+            tabs: tab_h > 0.0,
             need_w: e.width,
             need_h: e.height,
             avail_w: pw,
             avail_h: ph,
-            fit: scale * (pw / e.width.max(1e-9)).min(ph / e.height.max(1e-9)) * 0.99,
+            fit: round_down_3(scale * (pw / e.width.max(1e-9)).min(ph / e.height.max(1e-9)) * 0.99),
         })?;
     let _ = best_orientation;
     progress.advance(1);
