@@ -476,3 +476,55 @@ fn notes_say_what_happened_when_nothing_is_simplified_and_sheets_stay_open() {
     );
     assert!(!err.contains("drop --keep-holes"), "{err}");
 }
+
+/// Regression: one page or one island was "1 pages", "1 islands" (and "of 1 stocks" in the
+/// report) in the final note and report.html.
+#[test]
+fn counts_of_one_are_singular_in_the_note_and_the_report() {
+    let dir = tempfile::tempdir().unwrap();
+    let tet = "v 0 0 0\nv 30 0 0\nv 0 30 0\nv 0 0 30\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 1 4 3\n";
+    let mesh = write(dir.path(), "tet.obj", tet);
+    let sal = height_saliency(&mesh);
+    let out = dir.path().join("net");
+    let r = tactile(&[
+        "papercraft",
+        &mesh,
+        "--units",
+        "mm",
+        "--clusters",
+        "1",
+        "--saliency",
+        &sal,
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(r.status.success(), "{err}");
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("report.json")).unwrap()).unwrap();
+    let p = &report["papercraft"];
+    let count = |key: &str, noun: &str| {
+        let n = p[key].as_u64().unwrap();
+        if n == 1 {
+            format!("1 {noun}")
+        } else {
+            format!("{n} {noun}s")
+        }
+    };
+    let (islands, pages) = (count("islands", "island"), count("pages", "page"));
+    assert!(
+        err.contains(&format!("4 faces in {islands} on {pages}")),
+        "{err}"
+    );
+    assert!(err.contains(&count("tabs", "tab")), "{err}");
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(
+        html.contains(&format!("in {islands} on {pages} of 1 stock")),
+        "{html:.2000}"
+    );
+    for text in [&*err, &*html] {
+        for wrong in ["1 pages", "1 islands", "1 stocks", " 1 tabs"] {
+            assert!(!text.contains(wrong), "{wrong} in {text:.2000}");
+        }
+    }
+}

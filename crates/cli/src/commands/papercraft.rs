@@ -343,16 +343,23 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
         .stocks
         .iter()
         .filter(|s| s.pages > 0)
-        .map(|s| format!("{}: {} pages, {} islands", s.name, s.pages, s.islands))
+        .map(|s| {
+            format!(
+                "{}: {}, {}",
+                s.name,
+                counted(s.pages, "page"),
+                counted(s.islands, "island")
+            )
+        })
         .collect();
     ui.note(format!(
-        "{} faces in {} islands on {} pages ({}); {} cut edges, {} tabs; wrote {}",
+        "{} faces in {} on {} ({}); {}, {}; wrote {}",
         r.faces,
-        r.islands,
-        r.pages,
+        counted(r.islands, "island"),
+        counted(r.pages, "page"),
         per_stock.join("; "),
-        r.cut_edges,
-        r.tabs,
+        counted(r.cut_edges, "cut edge"),
+        counted(r.tabs, "tab"),
         args.out.display()
     ));
     if r.edges_without_tab > 0 {
@@ -408,12 +415,12 @@ fn html_report(
 
     let mut doc = report::Report::new(format!("Papercraft: {name}"));
     doc.subtitle = Some(format!(
-        "{} saliency, {} faces in {} islands on {} pages of {} stocks",
+        "{} saliency, {} faces in {} on {} of {}",
         modality.as_deref().unwrap_or("tactile"),
         r.faces,
-        r.islands,
-        r.pages,
-        r.stocks.iter().filter(|s| s.pages > 0).count()
+        counted(r.islands, "island"),
+        counted(r.pages, "page"),
+        counted(r.stocks.iter().filter(|s| s.pages > 0).count(), "stock")
     ));
     doc.footer = Some(format!(
         "Written by tactile {} beside the SVG pages (Tactile Mesh Saliency, Lau et al., SIGGRAPH 2016, section 7.1). Self-contained: nothing in this file is loaded from elsewhere.",
@@ -468,8 +475,12 @@ fn html_report(
                 (
                     "net".into(),
                     format!(
-                        "{} islands, {} pages, {} cut edges, {} tabs, {} folds",
-                        r.islands, r.pages, r.cut_edges, r.tabs, r.folds
+                        "{}, {}, {}, {}, {}",
+                        counted(r.islands, "island"),
+                        counted(r.pages, "page"),
+                        counted(r.cut_edges, "cut edge"),
+                        counted(r.tabs, "tab"),
+                        counted(r.folds, "fold")
                     ),
                 ),
                 (
@@ -731,4 +742,13 @@ fn first_boundary_edges(m: &mesh::Mesh) -> Vec<[u32; 2]> {
         .take(3)
         .map(|i| e.edges[i])
         .collect()
+}
+
+/// `n` and the noun, plural unless `n` is 1 ("1 page", "2 pages"; the nouns here all take -s).
+fn counted(n: usize, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
+    }
 }
