@@ -288,11 +288,11 @@ impl LoadedModel {
                 ));
             }
             format!(
-                "{} comparisons ({} more, {} same) on {} meshes; rankings file SHA-256 {}",
+                "{} comparisons ({} more, {} same) on {}; rankings file SHA-256 {}",
                 t.comparisons,
                 t.inequalities,
                 t.equalities,
-                t.meshes,
+                crate::ui::counted(t.meshes, "mesh"),
                 t.rankings_sha256.as_deref().unwrap_or("not recorded")
             )
         });

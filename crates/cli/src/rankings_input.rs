@@ -57,17 +57,17 @@ pub fn load_rankings(path: &Path, units: UnitsChoice, ui: &Ui) -> Result<LoadedR
         }
         let list: Vec<String> = by_unit.iter().map(|(u, n)| format!("{n} in {u}")).collect();
         ui.note(format!(
-            "units guessed from size for {} meshes: {} (pass --units to set them)",
-            guessed.len(),
+            "units guessed from size for {}: {} (pass --units to set them)",
+            crate::ui::counted(guessed.len(), "mesh"),
             list.join(", ")
         ));
     }
     let meshes: Vec<mesh::Mesh> = inputs.into_iter().map(|i| i.mesh).collect();
     ui.note(format!(
-        "{name}: {} `{}` comparisons over {} meshes",
+        "{name}: {} `{}` comparisons over {}",
         resolved.pairs.len(),
         resolved.modality,
-        meshes.len()
+        crate::ui::counted(meshes.len(), "mesh")
     ));
     Ok(LoadedRankings {
         name,

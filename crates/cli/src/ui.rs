@@ -76,3 +76,30 @@ impl progress::Progress for Bar {
         self.bar.finish_and_clear();
     }
 }
+
+/// `n` and the noun, plural unless `n` is 1 ("1 page", "2 pages"), for the nouns of the notes
+/// and reports (page, island, mesh, part...): "-es" after s, sh, ch and x, else "-s".
+pub fn counted(n: usize, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else if ["s", "sh", "ch", "x"].iter().any(|e| noun.ends_with(e)) {
+        format!("{n} {noun}es")
+    } else {
+        format!("{n} {noun}s")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::counted;
+
+    #[test]
+    fn counts_of_one_are_singular_and_others_plural() {
+        assert_eq!(counted(1, "page"), "1 page");
+        assert_eq!(counted(0, "page"), "0 pages");
+        assert_eq!(counted(2, "cut edge"), "2 cut edges");
+        assert_eq!(counted(1, "mesh"), "1 mesh");
+        assert_eq!(counted(3, "mesh"), "3 meshes");
+        assert_eq!(counted(12, "box"), "12 boxes");
+    }
+}

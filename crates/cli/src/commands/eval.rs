@@ -178,11 +178,11 @@ fn run_model(rankings: &Path, model_arg: &str, args: &Args, ui: &Ui) -> Result<(
     };
     let table = Table::from_results(std::slice::from_ref(&result));
     let title = format!(
-        "{} on {} ({} comparisons, {} meshes)",
+        "{} on {} ({} comparisons, {})",
         path.display(),
         loaded.name,
         loaded.resolved.pairs.len(),
-        loaded.meshes.len()
+        crate::ui::counted(loaded.meshes.len(), "mesh")
     );
     let md = format!("{title}\n\n{}", model_table_markdown(&table));
     print!("{md}");
@@ -255,7 +255,7 @@ fn run_cv(rankings: &Path, folds: usize, args: &Args, ui: &Ui) -> Result<()> {
         }
     }
     let mut markdown = format!(
-        "Cross-validation of {} ({} `{}` comparisons, {} of them inequalities, {} meshes), {folds} folds; C from {:?} by {}-fold inner search\n\n",
+        "Cross-validation of {} ({} `{}` comparisons, {} of them inequalities, {}), {folds} folds; C from {:?} by {}-fold inner search\n\n",
         loaded.name,
         pairs.len(),
         loaded.resolved.modality,
@@ -263,7 +263,7 @@ fn run_cv(rankings: &Path, folds: usize, args: &Args, ui: &Ui) -> Result<()> {
             .iter()
             .filter(|p| p.relation == rankings::Relation::More)
             .count(),
-        loaded.meshes.len(),
+        crate::ui::counted(loaded.meshes.len(), "mesh"),
         args.c_grid,
         args.inner_folds
     );

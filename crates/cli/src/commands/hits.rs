@@ -245,7 +245,7 @@ fn make(a: MakeArgs, ui: &Ui) -> Result<()> {
     out.commit()?;
     let count = |r: hits::Role| manifest.images.iter().filter(|i| i.role == r).count();
     ui.note(format!(
-        "{}: {} HITs of {} images ({} pairs, {} control images, {} qualification, {} examples) over {} meshes",
+        "{}: {} HITs of {} images ({} pairs, {} control images, {} qualification, {} examples) over {}",
         a.out.display(),
         manifest.hits.len(),
         a.per_hit,
@@ -253,7 +253,7 @@ fn make(a: MakeArgs, ui: &Ui) -> Result<()> {
         count(hits::Role::Control),
         count(hits::Role::Qualification),
         count(hits::Role::Example),
-        inputs.len()
+        crate::ui::counted(inputs.len(), "mesh")
     ));
     if a.base_url.is_none() {
         ui.note("no --base-url: the batch CSV holds relative image paths; pass the https URL public/ will be served from to get MTurk-ready URLs");

@@ -12,7 +12,7 @@ use crate::fsutil::OutputDir;
 use crate::input::{Input, UnitsArg, load_mesh};
 use crate::model_arg::{Saliency, SaliencyArgs, SaliencySource};
 use crate::saliency_file::load_saliency;
-use crate::ui::Ui;
+use crate::ui::{Ui, counted};
 use anyhow::{Context, Result};
 use render::{Frame, Geometry, StyleOptions};
 use report::{Block, Cell, Part, Section, SuggestionOptions, Table};
@@ -742,13 +742,4 @@ fn first_boundary_edges(m: &mesh::Mesh) -> Vec<[u32; 2]> {
         .take(3)
         .map(|i| e.edges[i])
         .collect()
-}
-
-/// `n` and the noun, plural unless `n` is 1 ("1 page", "2 pages"; the nouns here all take -s).
-fn counted(n: usize, noun: &str) -> String {
-    if n == 1 {
-        format!("1 {noun}")
-    } else {
-        format!("{n} {noun}s")
-    }
 }

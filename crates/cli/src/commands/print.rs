@@ -158,10 +158,10 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
         ));
     }
     ui.note(format!(
-        "wrote {} ({} flavour, {} parts), the part STLs, report.json and {}",
+        "wrote {} ({} flavour, {}), the part STLs, report.json and {}",
         args.output.join(&three_mf).display(),
         args.slicer.name(),
-        job.parts.len(),
+        crate::ui::counted(job.parts.len(), "part"),
         args.output.join("report.html").display()
     ));
     Ok(())
@@ -209,9 +209,9 @@ fn html_report(
 
     let mut doc = report::Report::new(format!("Print: {name}"));
     doc.subtitle = Some(format!(
-        "{} saliency, {} parts from the material set {}, laid out for {}",
+        "{} saliency, {} from the material set {}, laid out for {}",
         modality.as_deref().unwrap_or("tactile"),
-        job.parts.len(),
+        crate::ui::counted(job.parts.len(), "part"),
         set.name,
         args.slicer.name()
     ));
@@ -226,13 +226,13 @@ fn html_report(
     doc.push(
         Section::new("Summary")
             .with(Block::Paragraph(format!(
-                "Open {} in {}: one object made of {} parts, part i on extruder i, softest first. The more likely a region is grasped, the softer its material (paper section 7.2). One STL per part lies beside it.",
+                "Open {} in {}: one object made of {}, part i on extruder i, softest first. The more likely a region is grasped, the softer its material (paper section 7.2). One STL per part lies beside it.",
                 json.three_mf,
                 match args.slicer {
                     Flavour::Prusa => "PrusaSlicer",
                     Flavour::Bambu => "Bambu Studio or OrcaSlicer",
                 },
-                job.parts.len()
+                crate::ui::counted(job.parts.len(), "part")
             )))
             .with(Block::KeyValues(vec![
                 ("mesh".into(), name.clone()),
