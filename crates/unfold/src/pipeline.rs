@@ -310,14 +310,21 @@ fn face_clusters(
     ))
 }
 
-/// A scale factor with up to four significant decimals and no trailing zeros.
-/// `x` rounded down to three significant digits (a scale that still fits), 0 for none.
+/// `x` rounded down to three significant digits (a scale that still fits), 0 for none. The
+/// step is applied as an exact power of ten (dividing by 10^k rather than multiplying by
+/// 10^-k, which is inexact), so the result prints as its three digits: 0.238, not
+/// 0.23800000000000002.
 fn round_down_3(x: f64) -> f64 {
-    if x > 0.0 {
-        let digits = 10f64.powf(x.log10().floor() - 2.0);
-        (x / digits).floor() * digits
+    if !(x > 0.0 && x.is_finite()) {
+        return 0.0;
+    }
+    let k = 2 - x.log10().floor() as i32;
+    if k >= 0 {
+        let s = 10f64.powi(k);
+        (x * s).floor() / s
     } else {
-        0.0
+        let d = 10f64.powi(-k);
+        (x / d).floor() * d
     }
 }
 
@@ -325,20 +332,24 @@ fn round_down_3(x: f64) -> f64 {
 fn significant_3(x: f64) -> String {
     if x > 0.0 && x.is_finite() {
         let decimals = (2.0 - x.log10().floor()).max(0.0) as usize;
-        let s = format!("{x:.decimals$}");
-        if s.contains('.') {
-            s.trim_end_matches('0').trim_end_matches('.').to_string()
-        } else {
-            s
-        }
+        without_trailing_zeros(format!("{x:.decimals$}"))
     } else {
         format!("{x}")
     }
 }
 
+/// A scale factor with up to four decimals and no trailing zeros.
 fn trim_number(x: f64) -> String {
-    let s = format!("{x:.4}");
-    s.trim_end_matches('0').trim_end_matches('.').to_string()
+    without_trailing_zeros(format!("{x:.4}"))
+}
+
+/// A fixed-decimals number without the zeros (and point) that end its decimals.
+fn without_trailing_zeros(s: String) -> String {
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
 }
 
 fn to_page(p: DVec2, page: &PageSpec) -> [f64; 2] {
@@ -1172,4 +1183,55 @@ fn count_overlaps(pieces: &[Piece], eps: f64) -> usize {
                 .sum::<usize>()
         })
         .sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{round_down_3, significant_3, trim_number};
+
+    /// Regression: the suggested scale was `floor(x / 10^-k) * 10^-k`, and one in five printed
+    /// with rounding noise ("use --scale 0.23800000000000002 or less").
+    #[test]
+    fn suggested_scales_round_down_to_three_digits_and_print_as_them() {
+        for (x, want) in [
+            (0.238_04, "0.238"),
+            (0.005_629, "0.00562"),
+            (0.475_9, "0.475"),
+            (2.931_179_260_074_747_7, "2.93"),
+            (7.77, "7.77"),
+            (12_345.6, "12300"),
+            (1.0, "1"),
+        ] {
+            let r = round_down_3(x);
+            assert!(r <= x * (1.0 + 1e-15), "{x} -> {r}");
+            assert_eq!(r.to_string(), want, "{x}");
+        }
+        let mut x = 1e-4;
+        while x < 1e4 {
+            let r = round_down_3(x);
+            let digits: String = r
+                .to_string()
+                .chars()
+                .filter(|c| c.is_ascii_digit())
+                .collect();
+            let significant = digits.trim_start_matches('0').trim_end_matches('0');
+            assert!(significant.len() <= 3, "{x} -> {r}");
+            assert!(
+                r > 0.0 && r <= x * (1.0 + 1e-15) && r >= x * 0.99,
+                "{x} -> {r}"
+            );
+            x *= 1.0137;
+        }
+        assert_eq!(round_down_3(0.0), 0.0);
+        assert_eq!(round_down_3(-1.0), 0.0);
+    }
+
+    #[test]
+    fn numbers_for_messages_lose_their_trailing_zeros() {
+        assert_eq!(significant_3(2.931_179), "2.93");
+        assert_eq!(significant_3(250.4), "250");
+        assert_eq!(significant_3(0.5), "0.5");
+        assert_eq!(trim_number(0.25), "0.25");
+        assert_eq!(trim_number(2.0), "2");
+    }
 }
