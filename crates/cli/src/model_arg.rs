@@ -10,7 +10,7 @@
 use crate::errors::bad_input;
 use crate::input::Input;
 use crate::saliency_file::{load_confidence, load_saliency};
-use crate::ui::Ui;
+use crate::ui::{Ui, counted};
 use anyhow::Result;
 use mesh::Mesh;
 use report::ModelInfo;
@@ -292,7 +292,7 @@ impl LoadedModel {
                 t.comparisons,
                 t.inequalities,
                 t.equalities,
-                crate::ui::counted(t.meshes, "mesh"),
+                counted(t.meshes, "mesh"),
                 t.rankings_sha256.as_deref().unwrap_or("not recorded")
             )
         });

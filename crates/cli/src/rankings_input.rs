@@ -4,7 +4,7 @@
 
 use crate::errors::bad_input;
 use crate::input::{Input, UnitsChoice, check_readable, load_mesh};
-use crate::ui::Ui;
+use crate::ui::{Ui, counted};
 use anyhow::Result;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -58,7 +58,7 @@ pub fn load_rankings(path: &Path, units: UnitsChoice, ui: &Ui) -> Result<LoadedR
         let list: Vec<String> = by_unit.iter().map(|(u, n)| format!("{n} in {u}")).collect();
         ui.note(format!(
             "units guessed from size for {}: {} (pass --units to set them)",
-            crate::ui::counted(guessed.len(), "mesh"),
+            counted(guessed.len(), "mesh"),
             list.join(", ")
         ));
     }
@@ -67,7 +67,7 @@ pub fn load_rankings(path: &Path, units: UnitsChoice, ui: &Ui) -> Result<LoadedR
         "{name}: {} `{}` comparisons over {}",
         resolved.pairs.len(),
         resolved.modality,
-        crate::ui::counted(meshes.len(), "mesh")
+        counted(meshes.len(), "mesh")
     ));
     Ok(LoadedRankings {
         name,

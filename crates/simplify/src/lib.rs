@@ -27,10 +27,13 @@ pub use decimate::{DecimateReport, decimate};
 pub use deviation::{Deviation, surface_deviation};
 pub use holes::{HoleReport, close_holes};
 
+/// The fewest faces a target may ask for: a tetrahedron, the smallest closed paper model.
+pub const MIN_FACES: usize = 4;
+
 /// How far to simplify.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Target {
-    /// At most this many faces (at least 4). A count equal to the input's keeps the input.
+    /// At most this many faces (at least [`MIN_FACES`]). A count equal to the input's keeps the input.
     Faces(usize),
     /// As few faces as possible while the estimated deviation stays below this many mm.
     ErrorMm(f64),
@@ -67,7 +70,7 @@ impl Default for SimplifyOptions {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SimplifyError {
     #[error(
-        "asked for {asked} faces: a closed paper model needs at least 4 (use --faces 4 or more)"
+        "asked for {asked} faces: a closed paper model needs at least {MIN_FACES} (use --faces {MIN_FACES} or more)"
     )]
     TooFewFaces { asked: usize },
     #[error(
@@ -132,7 +135,7 @@ pub fn simplify_mesh(
         }
     }
     match options.target {
-        Target::Faces(n) if n < 4 => return Err(SimplifyError::TooFewFaces { asked: n }),
+        Target::Faces(n) if n < MIN_FACES => return Err(SimplifyError::TooFewFaces { asked: n }),
         Target::ErrorMm(e) if !(e > 0.0 && e.is_finite()) => {
             return Err(SimplifyError::BadError(e));
         }

@@ -14,7 +14,7 @@ use crate::fsutil::OutputDir;
 use crate::input::{UnitsArg, check_readable, load_mesh};
 use crate::model_arg::{compute_saliency, load_model};
 use crate::rankings_input::load_rankings;
-use crate::ui::Ui;
+use crate::ui::{Ui, counted};
 use anyhow::Result;
 use clap::ValueEnum;
 use eval::cv::{CvOptions, CvResult, Ranker, cross_validate};
@@ -182,7 +182,7 @@ fn run_model(rankings: &Path, model_arg: &str, args: &Args, ui: &Ui) -> Result<(
         path.display(),
         loaded.name,
         loaded.resolved.pairs.len(),
-        crate::ui::counted(loaded.meshes.len(), "mesh")
+        counted(loaded.meshes.len(), "mesh")
     );
     let md = format!("{title}\n\n{}", model_table_markdown(&table));
     print!("{md}");
@@ -263,7 +263,7 @@ fn run_cv(rankings: &Path, folds: usize, args: &Args, ui: &Ui) -> Result<()> {
             .iter()
             .filter(|p| p.relation == rankings::Relation::More)
             .count(),
-        crate::ui::counted(loaded.meshes.len(), "mesh"),
+        counted(loaded.meshes.len(), "mesh"),
         args.c_grid,
         args.inner_folds
     );

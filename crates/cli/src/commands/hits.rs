@@ -6,7 +6,7 @@ use crate::fsutil::{OutputDir, write_atomic};
 use crate::input::{UnitsArg, UnitsChoice, load_mesh};
 use crate::pathutil::relative_to_dir;
 use crate::saliency_file::load_saliency;
-use crate::ui::Ui;
+use crate::ui::{Ui, counted};
 use anyhow::{Context, Result};
 use hits::known::KnownPair;
 use hits::picture::PictureOptions;
@@ -253,7 +253,7 @@ fn make(a: MakeArgs, ui: &Ui) -> Result<()> {
         count(hits::Role::Control),
         count(hits::Role::Qualification),
         count(hits::Role::Example),
-        crate::ui::counted(inputs.len(), "mesh")
+        counted(inputs.len(), "mesh")
     ));
     if a.base_url.is_none() {
         ui.note("no --base-url: the batch CSV holds relative image paths; pass the https URL public/ will be served from to get MTurk-ready URLs");

@@ -174,11 +174,12 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
         {
             // Fewer faces than the default target: keep them all (the user asked for no count,
             // so a mesh too small for a paper model is its own error, not "asked for 3").
-            if available < 4 {
+            if available < simplify::MIN_FACES {
                 return Err(bad_input(format!(
-                    "{}: the mesh has only {available} faces after repair{}; a closed paper model needs at least 4",
+                    "{}: the mesh has only {available} faces after repair{}; a closed paper model needs at least {}",
                     args.mesh.display(),
-                    if args.keep_holes { " (with --keep-holes: drop it to cap holes)" } else { "" }
+                    if args.keep_holes { " (with --keep-holes: drop it to cap holes)" } else { "" },
+                    simplify::MIN_FACES
                 )));
             }
             sopts.target = Target::Faces(available);
@@ -190,12 +191,12 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
     let sr = &simplified.report;
     if sr.holes.holes > 0 {
         ui.note(format!(
-            "{}: the mesh is open ({} boundary edges, for example vertices {:?}); capped {} holes with {} faces (pass --keep-holes to leave them open)",
+            "{}: the mesh is open ({}, for example vertices {:?}); capped {} with {} (pass --keep-holes to leave them open)",
             args.mesh.display(),
-            sr.holes.boundary_edges,
+            counted(sr.holes.boundary_edges, "boundary edge"),
             first_boundary_edges(&input.mesh),
-            sr.holes.holes,
-            sr.holes.added_faces
+            counted(sr.holes.holes, "hole"),
+            counted(sr.holes.added_faces, "face")
         ));
     }
     // Faces reach the decimation repaired and capped; when it removed none, say so rather

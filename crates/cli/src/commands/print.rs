@@ -12,7 +12,7 @@ use crate::errors::bad_input;
 use crate::fsutil::OutputDir;
 use crate::input::{Input, UnitsArg, load_mesh};
 use crate::model_arg::{Saliency, SaliencyArgs};
-use crate::ui::Ui;
+use crate::ui::{Ui, counted};
 use anyhow::{Result, anyhow};
 use printjob::{
     MaterialSet, PrintJob, PrintOptions, Report, material_of_cluster, model_3mf, plan_print,
@@ -161,7 +161,7 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
         "wrote {} ({} flavour, {}), the part STLs, report.json and {}",
         args.output.join(&three_mf).display(),
         args.slicer.name(),
-        crate::ui::counted(job.parts.len(), "part"),
+        counted(job.parts.len(), "part"),
         args.output.join("report.html").display()
     ));
     Ok(())
@@ -211,7 +211,7 @@ fn html_report(
     doc.subtitle = Some(format!(
         "{} saliency, {} from the material set {}, laid out for {}",
         modality.as_deref().unwrap_or("tactile"),
-        crate::ui::counted(job.parts.len(), "part"),
+        counted(job.parts.len(), "part"),
         set.name,
         args.slicer.name()
     ));
@@ -232,7 +232,7 @@ fn html_report(
                     Flavour::Prusa => "PrusaSlicer",
                     Flavour::Bambu => "Bambu Studio or OrcaSlicer",
                 },
-                crate::ui::counted(job.parts.len(), "part")
+                counted(job.parts.len(), "part")
             )))
             .with(Block::KeyValues(vec![
                 ("mesh".into(), name.clone()),
