@@ -54,6 +54,14 @@ fn write(dir: &Path, name: &str, text: &str) -> String {
     p.display().to_string()
 }
 
+/// `tactile papercraft MESH --units mm --saliency SAL EXTRA... -o OUT`.
+fn papercraft(mesh: &str, sal: &str, out: &Path, extra: &[&str]) -> Output {
+    let mut args = vec!["papercraft", mesh, "--units", "mm", "--saliency", sal];
+    args.extend_from_slice(extra);
+    args.extend(["-o", out.to_str().unwrap()]);
+    tactile(&args)
+}
+
 /// A saliency CSV for the OBJ file `obj` (its height, in the canonical numbering tactile reads),
 /// written beside it.
 fn height_saliency(obj: &str) -> String {
@@ -83,22 +91,12 @@ fn a_sphere_with_saliency_becomes_pages_per_stock_and_a_report() {
     }
     let sal = write(dir.path(), "ball.csv", &csv);
     let out = dir.path().join("net");
-    let o = tactile(&[
-        "papercraft",
+    let o = papercraft(
         &mesh,
-        "--units",
-        "mm",
-        "--saliency",
         &sal,
-        "--faces",
-        "300",
-        "--clusters",
-        "3",
-        "--height-mm",
-        "120",
-        "-o",
-        out.to_str().unwrap(),
-    ]);
+        &out,
+        &["--faces", "300", "--clusters", "3", "--height-mm", "120"],
+    );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let report: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("report.json")).unwrap()).unwrap();
@@ -168,18 +166,7 @@ fn same_inputs_give_the_same_bytes() {
     let sal = height_saliency(&mesh);
     let run = |name: &str| {
         let out = dir.path().join(name);
-        let o = tactile(&[
-            "papercraft",
-            &mesh,
-            "--units",
-            "mm",
-            "--saliency",
-            &sal,
-            "--faces",
-            "200",
-            "-o",
-            out.to_str().unwrap(),
-        ]);
+        let o = papercraft(&mesh, &sal, &out, &["--faces", "200"]);
         assert!(o.status.success());
         let mut files: Vec<_> = std::fs::read_dir(&out)
             .unwrap()
@@ -201,22 +188,15 @@ fn open_meshes_are_capped_and_say_so() {
     let mesh = write(dir.path(), "cup.obj", &sphere_obj(10, 16, true));
     let sal = height_saliency(&mesh);
     let out = dir.path().join("net");
-    let o = tactile(&[
-        "papercraft",
-        &mesh,
-        "--units",
-        "mm",
-        "--saliency",
-        &sal,
-        "-o",
-        out.to_str().unwrap(),
-    ]);
+    let o = papercraft(&mesh, &sal, &out, &[]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
         err.contains("the mesh is open") && err.contains("--keep-holes"),
         "{err}"
     );
+    // Regression: "capped 1 holes".
+    assert!(err.contains("capped 1 hole with"), "{err}");
     let report: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("report.json")).unwrap()).unwrap();
     assert_eq!(report["simplify"]["holes"]["holes"], 1);
@@ -377,20 +357,8 @@ fn a_page_too_small_names_tabs_only_when_there_are_tabs_and_a_short_scale() {
     let sal = height_saliency(&mesh);
     let out = dir.path().join("net");
     let run = |extra: &[&str]| {
-        let mut args = vec![
-            "papercraft",
-            mesh.as_str(),
-            "--units",
-            "mm",
-            "--saliency",
-            sal.as_str(),
-            "--page",
-            "40x40",
-            "-o",
-            out.to_str().unwrap(),
-        ];
-        args.extend_from_slice(extra);
-        let r = tactile(&args);
+        let args = [&["--page", "40x40"], extra].concat();
+        let r = papercraft(&mesh, &sal, &out, &args);
         assert_eq!(r.status.code(), Some(2), "{args:?}");
         String::from_utf8_lossy(&r.stderr).into_owned()
     };
@@ -423,17 +391,7 @@ fn a_mesh_too_small_names_its_size_not_a_request() {
     let mesh = write(dir.path(), "corner.obj", open);
     let sal = height_saliency(&mesh);
     let out = dir.path().join("net");
-    let r = tactile(&[
-        "papercraft",
-        &mesh,
-        "--units",
-        "mm",
-        "--keep-holes",
-        "--saliency",
-        &sal,
-        "-o",
-        out.to_str().unwrap(),
-    ]);
+    let r = papercraft(&mesh, &sal, &out, &["--keep-holes"]);
     assert_eq!(r.status.code(), Some(2));
     let err = String::from_utf8_lossy(&r.stderr);
     assert!(
@@ -454,16 +412,7 @@ fn notes_say_what_happened_when_nothing_is_simplified_and_sheets_stay_open() {
     let mesh = write(dir.path(), "fan.obj", fan);
     let sal = height_saliency(&mesh);
     let out = dir.path().join("net");
-    let r = tactile(&[
-        "papercraft",
-        &mesh,
-        "--units",
-        "mm",
-        "--saliency",
-        &sal,
-        "-o",
-        out.to_str().unwrap(),
-    ]);
+    let r = papercraft(&mesh, &sal, &out, &[]);
     let err = String::from_utf8_lossy(&r.stderr);
     assert!(r.status.success(), "{err}");
     assert!(
@@ -486,18 +435,7 @@ fn counts_of_one_are_singular_in_the_note_and_the_report() {
     let mesh = write(dir.path(), "tet.obj", tet);
     let sal = height_saliency(&mesh);
     let out = dir.path().join("net");
-    let r = tactile(&[
-        "papercraft",
-        &mesh,
-        "--units",
-        "mm",
-        "--clusters",
-        "1",
-        "--saliency",
-        &sal,
-        "-o",
-        out.to_str().unwrap(),
-    ]);
+    let r = papercraft(&mesh, &sal, &out, &["--clusters", "1"]);
     let err = String::from_utf8_lossy(&r.stderr);
     assert!(r.status.success(), "{err}");
     let report: serde_json::Value =
