@@ -58,25 +58,30 @@ fn main() {
             let net = papercraft(&mesh, None, &stocks, &options, &progress::Silent)
                 .unwrap_or_else(|e| panic!("{path}: {e}"));
             let drawn = t.elapsed().as_secs_f64();
-            let written: usize = papersvg::write_pages(&net.drawing.pages, &title, &svg)
-                .iter()
-                .map(|page| page.len())
-                .sum();
+            let pages = papersvg::write_pages(&net.drawing.pages, &title, &svg);
             let all = t.elapsed().as_secs_f64();
+            // FNV-1a over every page: the same digest means the same net, drawn the same.
+            let digest = pages
+                .iter()
+                .flat_map(|p| p.iter().copied())
+                .fold(0xcbf29ce484222325u64, |h, b| {
+                    (h ^ b as u64).wrapping_mul(0x100000001b3)
+                });
+            let written: usize = pages.iter().map(|page| page.len()).sum();
             if all < best {
                 best = all;
                 best_svg = all - drawn;
             }
-            last = Some((net.report, net.stage_ms, written));
+            last = Some((net.report, net.stage_ms, written, digest));
         }
-        let (r, stage_ms, written) = last.expect("at least one run");
+        let (r, stage_ms, written, digest) = last.expect("at least one run");
         // Where the time goes (of the last run): each stage's end, ms since the start.
         let stages: Vec<String> = stage_ms
             .iter()
             .map(|(name, ms)| format!("\"{name}\": {ms:.2}"))
             .collect();
         println!(
-            "{{\"mesh\": {:?}, \"faces\": {}, \"seconds\": {}, \"svg_seconds\": {}, \"stages_ms\": {{{}}}, \"islands\": {}, \"pages\": {}, \"svg_bytes\": {}, \"reps\": {}}}",
+            "{{\"mesh\": {:?}, \"faces\": {}, \"seconds\": {}, \"svg_seconds\": {}, \"stages_ms\": {{{}}}, \"islands\": {}, \"pages\": {}, \"svg_bytes\": {}, \"svg_fnv\": \"{:016x}\", \"reps\": {}}}",
             path,
             mesh.faces.len(),
             best,
@@ -85,6 +90,7 @@ fn main() {
             r.islands,
             r.pages,
             written,
+            digest,
             reps
         );
     }
