@@ -13,25 +13,28 @@ OUT ?= out
 APT_PACKAGES := prusa-slicer admesh librsvg2-bin chromium chromium-driver blender python3-numpy xvfb nodejs
 PIP_PACKAGES := lib3mf
 
-.PHONY: all build demo test test-deps bench bench-peers lint data profiles held-out figures real-check clean
+.PHONY: all build demo examples test test-deps bench bench-peers lint data profiles held-out figures real-check clean
 
 all: build
 
 build:
 	$(CARGO) build --release --locked
 
-# The main job on a bundled example with the bundled default profile: a generated screwdriver
-# (the paper's figure 13 object) printed in four materials from its grasp saliency. Needs
-# profiles/grasp.model.json (`make profiles`); TACTILE_PROFILES=DIR uses another folder.
-DEMO_SEED ?= 3
+# The main job on a bundled example with the bundled default profile: the example screwdriver
+# (examples/screwdriver.obj, the paper's figure 13 object, made by `tactile shapes screwdriver
+# --seed 3`) printed in four materials from its grasp saliency. Needs profiles/grasp.model.json
+# (committed; `make profiles` trains it again); TACTILE_PROFILES=DIR uses another folder.
 demo: build
 	@mkdir -p $(OUT)/demo
-	$(TACTILE) shapes screwdriver --seed $(DEMO_SEED) -o $(OUT)/demo/screwdriver.obj
-	$(TACTILE) print $(OUT)/demo/screwdriver.obj --units mm --model grasp \
+	$(TACTILE) print examples/screwdriver.obj --units mm --model grasp \
 	  --materials profiles/materials/tpu-petg-pla.toml -o $(OUT)/demo/print
 	@echo "3MF for PrusaSlicer: $(OUT)/demo/print/screwdriver.3mf"
 	@echo "report (open in a browser): $(OUT)/demo/print/report.html"
 	@echo "beside them: one STL per part and report.json"
+
+# Every example of examples/README.md (print, papercraft, report, render) into $(OUT)/examples.
+examples: build
+	examples/run.sh $(OUT)/examples
 
 # Installs what the tests drive, when missing. As root it uses apt and pip; otherwise it lists
 # what is missing and the tests that need it skip with a message.
