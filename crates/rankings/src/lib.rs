@@ -98,11 +98,27 @@ pub struct ReadNotes {
     pub truncated_last_line: Option<usize>,
 }
 
+/// A JSON error inside one line of the file, placed by its column: serde_json's own "at line 1
+/// column N" counts lines of the one line it was given, which next to the file's line number read
+/// as a contradiction ("line 2: ... at line 1 column 158").
+fn json_error_in_line(e: &serde_json::Error) -> String {
+    let text = e.to_string();
+    let message = match text.rfind(" at line ") {
+        Some(i) => &text[..i],
+        None => &text,
+    };
+    if e.column() > 0 {
+        format!("{message} (column {})", e.column())
+    } else {
+        message.to_string()
+    }
+}
+
 /// Parses one line.
 pub fn parse_line(text: &str, line: usize) -> Result<Comparison, RankingsError> {
     let c: Comparison = serde_json::from_str(text).map_err(|e| RankingsError::Line {
         line,
-        message: format!("not a comparison: {e}"),
+        message: format!("not a comparison: {}", json_error_in_line(&e)),
     })?;
     if c.a == c.b {
         return Err(RankingsError::Line {
@@ -390,5 +406,26 @@ mod tests {
             .is_err()
         );
         assert!(parse_line(&line(1, 2).replace("more", "less"), 1).is_err());
+    }
+
+    #[test]
+    fn a_json_error_is_placed_by_column_not_by_serdes_line_one() {
+        // It read "line 7: not a comparison: unknown variant `less`, ... at line 1 column 158".
+        let text = line(1, 2).replace("more", "less");
+        let message = parse_line(&text, 7).unwrap_err().to_string();
+        assert!(!message.contains("at line 1"), "{message}");
+        let column = text.find("less").unwrap() + "less".len() + 1;
+        assert!(
+            message.starts_with("line 7: not a comparison: unknown variant `less`")
+                && message.ends_with(&format!("(column {column})")),
+            "{message}"
+        );
+        // Cut off mid-line: no column to give beyond the end.
+        let cut = parse_line(&text[..20], 3).unwrap_err().to_string();
+        assert!(
+            cut.starts_with("line 3: not a comparison: EOF while parsing"),
+            "{cut}"
+        );
+        assert!(!cut.contains("at line 1"), "{cut}");
     }
 }
