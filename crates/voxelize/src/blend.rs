@@ -13,10 +13,17 @@ use rayon::prelude::*;
 
 /// Runs `iterations` majority passes over `labels` (`OUTSIDE` marks outside voxels, which
 /// neither vote nor change). Inside voxels must not touch the grid border.
+///
+/// Passes stop early, with the labels `iterations` passes give, once they repeat: at a fixed
+/// point no later pass changes anything, and in a cycle of two states (the most synchronous
+/// majority passes can fall into) the state left is the one of the same parity. So
+/// `--blend 1000000000` ends in a few passes instead of running for days.
 pub(crate) fn majority_filter(grid: &Grid, labels: &mut Vec<u8>, iterations: usize) {
     let [nx, ny, _] = grid.dims;
     let slice = nx * ny;
-    for _ in 0..iterations {
+    // The labels two passes back, to catch a cycle of two states.
+    let mut before: Option<Vec<u8>> = None;
+    for pass in 1..=iterations {
         let old = std::mem::take(labels);
         let mut new = old.clone();
         new.par_chunks_mut(slice).enumerate().for_each(|(k, out)| {
@@ -66,6 +73,21 @@ pub(crate) fn majority_filter(grid: &Grid, labels: &mut Vec<u8>, iterations: usi
                 }
             }
         });
+        if new == old {
+            *labels = new;
+            return;
+        }
+        if before.as_ref() == Some(&new) {
+            // Alternating between `old` and `new` from here: an odd number of passes left ends
+            // on `old`.
+            *labels = if (iterations - pass) % 2 == 1 {
+                old
+            } else {
+                new
+            };
+            return;
+        }
+        before = Some(old);
         *labels = new;
     }
 }
@@ -99,6 +121,78 @@ mod tests {
         labels[grid.index([3, 5, 5])] = 1;
         majority_filter(&grid, &mut labels, 1);
         assert_eq!(labels, before);
+    }
+
+    #[test]
+    fn passes_past_convergence_change_nothing_and_end_at_once() {
+        // `--blend 1000000000` ran for days: every pass was made, even after nothing changed.
+        let (grid, start) = cube_grid(14);
+        let mut noisy = start.clone();
+        for (k, l) in noisy.iter_mut().enumerate() {
+            if *l != OUTSIDE && k % 7 == 0 {
+                *l = 2 + (k % 3) as u8;
+            }
+        }
+        let mut each: Vec<Vec<u8>> = vec![noisy.clone()];
+        for _ in 0..40 {
+            let mut next = each.last().unwrap().clone();
+            majority_filter(&grid, &mut next, 1);
+            each.push(next);
+        }
+        for n in [0usize, 1, 2, 3, 5, 8, 20, 39, 40] {
+            let mut l = noisy.clone();
+            majority_filter(&grid, &mut l, n);
+            assert_eq!(l, each[n], "{n} passes");
+        }
+        let mut many = noisy.clone();
+        majority_filter(&grid, &mut many, 1_000_000_000);
+        assert_eq!(many, each[40]);
+    }
+
+    #[test]
+    fn a_two_state_cycle_ends_on_the_state_of_the_same_parity() {
+        // A ring of 8 voxels joined corner to corner (a diamond), so each sees exactly its two
+        // ring neighbours, labelled alternately: each sees two of the other label beside its
+        // own, every pass flips all of them, and the ring swings between two states for ever.
+        let ring = [
+            (0, 2),
+            (1, 1),
+            (2, 0),
+            (3, 1),
+            (4, 2),
+            (3, 3),
+            (2, 4),
+            (1, 3),
+        ];
+        let grid = Grid {
+            dims: [9, 9, 5],
+            origin: Vec3::ZERO,
+            voxel_mm: 1.0,
+        };
+        let mut start = vec![OUTSIDE; grid.len()];
+        for (k, &(i, j)) in ring.iter().enumerate() {
+            start[grid.index([i + 2, j + 2, 2])] = (k % 2) as u8;
+        }
+        let mut flipped = start.clone();
+        for l in flipped.iter_mut().filter(|l| **l != OUTSIDE) {
+            *l = 1 - *l;
+        }
+        let mut one = start.clone();
+        majority_filter(&grid, &mut one, 1);
+        assert_eq!(one, flipped, "one pass flips the whole ring");
+        for n in [2usize, 3, 10, 1_000_000_000, 1_000_000_001] {
+            let mut l = start.clone();
+            majority_filter(&grid, &mut l, n);
+            assert_eq!(
+                l,
+                if n % 2 == 1 {
+                    flipped.clone()
+                } else {
+                    start.clone()
+                },
+                "{n} passes"
+            );
+        }
     }
 
     #[test]

@@ -98,9 +98,14 @@ impl Grid {
     }
 }
 
+/// Samples along each axis. Saturating: a voxel size far below the mesh's size (1e-30 mm) gives
+/// more samples than a `usize` holds, which must read as too many, not wrap round to a few.
 fn dims_for(size: Vec3, voxel_mm: f32, padding: usize) -> [usize; 3] {
-    size.to_array()
-        .map(|s| (s as f64 / voxel_mm as f64).ceil() as usize + 1 + 2 * padding)
+    size.to_array().map(|s| {
+        ((s as f64 / voxel_mm as f64).ceil() as usize)
+            .saturating_add(1)
+            .saturating_add(padding.saturating_mul(2))
+    })
 }
 
 fn voxel_count(size: Vec3, voxel_mm: f32, padding: usize) -> u64 {
@@ -110,17 +115,40 @@ fn voxel_count(size: Vec3, voxel_mm: f32, padding: usize) -> u64 {
         .fold(1u64, |a, d| a.saturating_mul(d))
 }
 
-/// The smallest voxel size (rounded up to three significant digits) whose grid fits the cap.
+/// The smallest voxel size (rounded up to three significant digits) whose grid fits the cap:
+/// found by bisection between a size that does not fit and one that does, so the answer does
+/// not depend on how far off the size asked for was (it used to: 0.205 mm from 0.001 mm but
+/// 0.207 mm from 1e-7 mm, whose count had saturated).
 fn size_that_fits(size: Vec3, voxel_mm: f32, padding: usize, max_voxels: u64) -> f32 {
-    let count = voxel_count(size, voxel_mm, padding) as f64;
-    let mut h = voxel_mm * ((count / max_voxels.max(1) as f64).cbrt() as f32).max(1.0);
-    loop {
-        let rounded = round_up_3(h);
-        if voxel_count(size, rounded, padding) <= max_voxels {
-            return rounded;
-        }
-        h = rounded * 1.01;
+    let fits = |h: f64| voxel_count(size, h as f32, padding) <= max_voxels;
+    // A grid of the fewest samples (every axis 1 + 2 x padding) that still does not fit: no
+    // size helps.
+    let fewest = (padding as u64 * 2 + 1).pow(3);
+    if fewest > max_voxels {
+        return f32::INFINITY;
     }
+    let mut lo = voxel_mm as f64;
+    let mut hi = lo.max(f32::MIN_POSITIVE as f64);
+    while !fits(hi) {
+        lo = hi;
+        hi *= 2.0;
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if fits(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    let mut h = round_up_3(hi as f32);
+    while voxel_count(size, h, padding) > max_voxels {
+        h = round_up_3(h * 1.001);
+    }
+    h
 }
 
 fn round_up_3(x: f32) -> f32 {
@@ -170,6 +198,36 @@ mod tests {
             panic!("expected the cap to trip")
         };
         assert!(Grid::around(&cube(1e7), fits_mm, 2, 64_000_000).is_ok());
+    }
+
+    #[test]
+    fn a_voxel_far_smaller_than_a_usize_can_count_is_too_many_voxels_not_an_empty_grid() {
+        // At 1e-30 mm a side took 1e32 samples, past usize::MAX: the count wrapped round to a
+        // 4 x 4 x 4 grid with no centre inside, and the message said "use a smaller voxel size".
+        let err = Grid::around(&cube(90.0), 1e-30, 2, 64_000_000).unwrap_err();
+        let VoxelError::TooManyVoxels {
+            voxels, fits_mm, ..
+        } = err
+        else {
+            panic!("expected the cap to trip, got {err:?}")
+        };
+        assert_eq!(voxels, u64::MAX);
+        assert!(Grid::around(&cube(90.0), fits_mm, 2, 64_000_000).is_ok());
+        // The same suggestion however far off the size asked for was.
+        for asked in [0.001, 0.01, 0.1, 1e-7] {
+            let Err(VoxelError::TooManyVoxels { fits_mm: f, .. }) =
+                Grid::around(&cube(90.0), asked, 2, 64_000_000)
+            else {
+                panic!("expected the cap to trip at {asked}")
+            };
+            assert_eq!(f, fits_mm, "asked {asked}");
+        }
+        // And it is the smallest of three significant digits that fits.
+        let below = fits_mm - 10f32.powi(fits_mm.log10().floor() as i32 - 2);
+        assert!(
+            Grid::around(&cube(90.0), below, 2, 64_000_000).is_err(),
+            "{below}"
+        );
     }
 
     #[test]

@@ -66,11 +66,11 @@ impl Default for VoxelOptions {
 /// Why a mesh could not be voxelized. Each message says how to fix the input.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum VoxelError {
-    #[error("voxel size {voxel_mm} mm: give a positive size in millimetres, such as 0.5")]
+    #[error("voxel size {} mm: give a positive size in millimetres, such as 0.5", fmt_size(*voxel_mm))]
     BadVoxelSize { voxel_mm: f32 },
     #[error(
-        "at {voxel_mm} mm per voxel the mesh ({} x {} x {} mm) needs {} voxels, more than the cap of {cap}: use a voxel size of {fits_mm} mm or more",
-        fmt_mm(size_mm[0]), fmt_mm(size_mm[1]), fmt_mm(size_mm[2]), fmt_count(*voxels)
+        "at {} mm per voxel the mesh ({} x {} x {} mm) needs {} voxels, more than the cap of {cap}: use a voxel size of {fits_mm} mm or more",
+        fmt_size(*voxel_mm), fmt_mm(size_mm[0]), fmt_mm(size_mm[1]), fmt_mm(size_mm[2]), fmt_count(*voxels)
     )]
     TooManyVoxels {
         voxels: u64,
@@ -99,7 +99,8 @@ pub enum VoxelError {
         tolerated: f64,
     },
     #[error(
-        "no voxel centre is inside the mesh at {voxel_mm} mm per voxel: the mesh is thinner than a voxel or not a closed surface; use a smaller voxel size"
+        "no voxel centre is inside the mesh at {} mm per voxel: the mesh is thinner than a voxel or not a closed surface; use a smaller voxel size",
+        fmt_size(*voxel_mm)
     )]
     Empty { voxel_mm: f32 },
     #[error(
@@ -108,6 +109,16 @@ pub enum VoxelError {
     LabelCount { labels: usize, vertices: usize },
     #[error("cluster label {label} is out of range: labels must be below {MAX_CLUSTERS}")]
     LabelRange { label: u32 },
+}
+
+/// A voxel size as given, in exponent form when far from millimetres (1e-30, not 0.000...0001
+/// with 29 zeros).
+fn fmt_size(x: f32) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-4..1e6).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
 }
 
 fn fmt_mm(x: f32) -> String {
@@ -359,4 +370,22 @@ pub fn label_voxels(
         distance,
         counts,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn voxel_sizes_far_from_millimetres_print_in_exponent_form() {
+        // It printed "at 1000000000000000000000000000000 mm per voxel".
+        let huge = VoxelError::Empty { voxel_mm: 1e30 }.to_string();
+        assert!(huge.contains("at 1e30 mm per voxel"), "{huge}");
+        let tiny = VoxelError::Empty { voxel_mm: 1e-30 }.to_string();
+        assert!(tiny.contains("at 1e-30 mm per voxel"), "{tiny}");
+        let usual = VoxelError::BadVoxelSize { voxel_mm: 0.25 }.to_string();
+        assert!(usual.starts_with("voxel size 0.25 mm"), "{usual}");
+        let zero = VoxelError::BadVoxelSize { voxel_mm: 0.0 }.to_string();
+        assert!(zero.starts_with("voxel size 0 mm"), "{zero}");
+    }
 }
