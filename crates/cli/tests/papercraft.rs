@@ -291,7 +291,7 @@ fn bad_requests_exit_2_with_the_fix() {
             "--units",
             "mm",
             "--page",
-            "30x30",
+            "40x40",
             "-o",
             o,
         ],
@@ -341,6 +341,34 @@ fn bad_requests_exit_2_with_the_fix() {
             o,
         ],
         "flimsiest to sturdiest",
+    );
+    // Regression: tabs taller than the page allows were "the page is too small ... use --scale
+    // 0 or less", and a lowest tab above the full tab height was taken without a word.
+    check(
+        &[
+            "papercraft",
+            &mesh,
+            "--units",
+            "mm",
+            "--tab-height-mm",
+            "1e9",
+            "-o",
+            o,
+        ],
+        "leave no room on the printable area",
+    );
+    check(
+        &[
+            "papercraft",
+            &mesh,
+            "--units",
+            "mm",
+            "--min-tab-mm",
+            "8",
+            "-o",
+            o,
+        ],
+        "--min-tab-mm 8 is above --tab-height-mm 5",
     );
     assert!(
         !out.exists() || std::fs::read_dir(&out).unwrap().next().is_none(),

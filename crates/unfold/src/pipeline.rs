@@ -132,9 +132,12 @@ pub enum PapercraftError {
     #[error("the scale must be a positive number, not {0}")]
     BadScale(f64),
     #[error(
-        "the page is too small: at scale {} the largest face needs {need_w:.1} x {need_h:.1} mm{}, but the printable area is {avail_w:.1} x {avail_h:.1} mm; use --scale {fit} or less (or a larger page, smaller margins{})",
+        "the page is too small: at scale {} the largest face needs {} x {} mm{}, but the printable area is {avail_w:.1} x {avail_h:.1} mm; use --scale {} or less (or a larger page, smaller margins{})",
         significant_3(*scale),
+        mm_1(*need_w),
+        mm_1(*need_h),
         if *tabs { " with its tabs" } else { "" },
+        significant_3(*fit),
         if *tabs { " or tabs" } else { "" }
     )]
     PageTooSmall {
@@ -149,6 +152,17 @@ pub enum PapercraftError {
     },
     #[error("the page leaves no printable area: margins and legend are larger than the page")]
     NoPrintableArea,
+    #[error(
+        "glue tabs {} mm high leave no room on the printable area ({width:.1} x {height:.1} mm): a face needs a tab's height on every side; use tabs under {} mm (--tab-height-mm), --tabs none, or a larger page",
+        significant_3(*tab_mm),
+        significant_3(round_down_3(0.5 * width.min(*height) * 0.999))
+    )]
+    TabsTooTall {
+        tab_mm: f64,
+        /// The printable area, mm.
+        width: f64,
+        height: f64,
+    },
     #[error("{0}")]
     Cluster(#[from] cluster::ClusterError),
     #[error("{0}")]
@@ -328,9 +342,21 @@ fn round_down_3(x: f64) -> f64 {
     }
 }
 
-/// `x` to three significant digits, for messages.
+/// A length in mm to one decimal, in exponent form from a million mm up (a scale of 1e30 made
+/// faces "36906642647305340844705207812096.0 mm" wide).
+fn mm_1(x: f64) -> String {
+    if x.abs() >= 1e6 && x.is_finite() {
+        format!("{x:.2e}")
+    } else {
+        format!("{x:.1}")
+    }
+}
+
+/// `x` to three significant digits, for messages (in exponent form outside 1e-4 to 1e6).
 fn significant_3(x: f64) -> String {
-    if x > 0.0 && x.is_finite() {
+    if x > 0.0 && x.is_finite() && !(1e-4..1e6).contains(&x) {
+        format!("{x:.2e}")
+    } else if x > 0.0 && x.is_finite() {
         let decimals = (2.0 - x.log10().floor()).max(0.0) as usize;
         without_trailing_zeros(format!("{x:.decimals$}"))
     } else {
@@ -428,6 +454,13 @@ pub fn papercraft(
         options.tabs.height_mm
     };
     let (avail_w, avail_h) = (pw - 2.0 * tab_h, ph - 2.0 * tab_h);
+    if avail_w <= 0.0 || avail_h <= 0.0 {
+        return Err(PapercraftError::TabsTooTall {
+            tab_mm: tab_h,
+            width: pw,
+            height: ph,
+        });
+    }
     // Each face's best fit (in parallel), then the worst of them in face order.
     let fits: Vec<Option<(f64, f64, f64)>> = faces
         .par_iter()
@@ -1187,7 +1220,8 @@ fn count_overlaps(pieces: &[Piece], eps: f64) -> usize {
 
 #[cfg(test)]
 mod tests {
-    use super::{round_down_3, significant_3, trim_number};
+    use super::{mm_1, round_down_3, significant_3, trim_number};
+    use crate::{PapercraftError, PapercraftOptions, TabMode, default_stocks, papercraft};
 
     /// Regression: the suggested scale was `floor(x / 10^-k) * 10^-k`, and one in five printed
     /// with rounding noise ("use --scale 0.23800000000000002 or less").
@@ -1233,5 +1267,44 @@ mod tests {
         assert_eq!(significant_3(0.5), "0.5");
         assert_eq!(trim_number(0.25), "0.25");
         assert_eq!(trim_number(2.0), "2");
+    }
+
+    /// Regression: at --scale 1e30 the message read "at scale 1000000000000000019884624838656
+    /// the largest face needs 36906642647305340844705207812096.0 x ... mm".
+    #[test]
+    fn numbers_far_from_millimetres_print_in_exponent_form() {
+        assert_eq!(significant_3(1e30), "1.00e30");
+        assert_eq!(significant_3(1.234e-30), "1.23e-30");
+        assert_eq!(significant_3(0.000_238), "0.000238");
+        assert_eq!(mm_1(3.690_664e31), "3.69e31");
+        assert_eq!(mm_1(123.26), "123.3");
+        assert_eq!(mm_1(999_999.94), "999999.9");
+    }
+
+    /// Regression: tabs of 1e9 mm were "the page is too small ... use --scale 0 or less".
+    #[test]
+    fn tabs_taller_than_the_page_allows_are_named_not_blamed_on_the_scale() {
+        let cube = testmeshes::cuboid(glam::Vec3::ZERO, glam::Vec3::splat(20.0), 1);
+        let mut options = PapercraftOptions {
+            clusters: 1,
+            ..PapercraftOptions::default()
+        };
+        options.tabs.height_mm = 1e9;
+        let err =
+            papercraft(&cube, None, &default_stocks(), &options, &progress::Silent).unwrap_err();
+        assert!(
+            matches!(err, PapercraftError::TabsTooTall { .. }),
+            "{err:?}"
+        );
+        let message = err.to_string();
+        assert!(
+            message.starts_with("glue tabs 1.00e9 mm high leave no room")
+                && message.contains("use tabs under 94.9 mm (--tab-height-mm)")
+                && !message.contains("--scale"),
+            "{message}"
+        );
+        // Without tabs the same options make a net.
+        options.tabs.mode = TabMode::None;
+        assert!(papercraft(&cube, None, &default_stocks(), &options, &progress::Silent).is_ok());
     }
 }

@@ -157,6 +157,12 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
     if !(args.min_tab_mm >= 0.0 && args.min_tab_mm.is_finite()) {
         return Err(bad_input("--min-tab-mm: give a number of mm, 0 or more"));
     }
+    if args.min_tab_mm > args.tab_height_mm {
+        return Err(bad_input(format!(
+            "--min-tab-mm {} is above --tab-height-mm {}: the lowest tab allowed cannot be taller than a full tab; lower it or raise --tab-height-mm",
+            args.min_tab_mm, args.tab_height_mm
+        )));
+    }
 
     // Simplify (carrying the saliency).
     let mut sopts = SimplifyOptions {
