@@ -494,3 +494,25 @@ fn counts_of_one_are_singular_in_the_note_and_the_report() {
         }
     }
 }
+
+/// Regression: a net scaled to a speck (`--height-mm 0.5`, edges a fifth of a millimetre on
+/// paper) was written without a word; nobody can cut or fold it.
+#[test]
+fn a_net_too_small_to_build_by_hand_says_so() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = write(dir.path(), "ball.obj", &sphere_obj(8, 10, false));
+    let sal = height_saliency(&mesh);
+    let note = |height: &str| {
+        let out = dir.path().join(format!("net-{height}"));
+        let r = papercraft(&mesh, &sal, &out, &["--height-mm", height]);
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        String::from_utf8_lossy(&r.stderr).into_owned()
+    };
+    let speck = note("0.5");
+    assert!(
+        speck.contains("mm long on paper (the median): too small to cut, fold and number by hand"),
+        "{speck}"
+    );
+    let handy = note("150");
+    assert!(!handy.contains("too small to cut"), "{handy}");
+}
