@@ -470,3 +470,42 @@ fn bad_eval_arguments_exit_2() {
         );
     }
 }
+
+/// Regression: `--folds 1000` on 40 comparisons of one mesh ran, and its split by mesh reported
+/// "0.0%" error on no samples at all.
+#[test]
+fn more_folds_than_there_is_to_hold_out_is_refused_with_the_most_that_works() {
+    let rankings = data().join("touch/rankings.jsonl");
+    let r = rankings.to_str().unwrap();
+    let meshes = std::fs::read_dir(data().join("touch/meshes"))
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .path()
+                .extension()
+                .is_some_and(|x| x == "obj")
+        })
+        .count();
+    let refused = |args: &[&str]| {
+        let out = tactile(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        String::from_utf8_lossy(&out.stderr).into_owned()
+    };
+    let too_many = format!("{}", meshes + 1);
+    let by_mesh = refused(&["eval", r, "--folds", &too_many, "--split", "mesh"]);
+    assert!(
+        by_mesh.contains(&format!(
+            "--folds {too_many} needs {too_many} meshes to hold out"
+        )) && by_mesh.contains(&format!(
+            "the file has {meshes} meshes: use --folds {meshes} or --split comparison"
+        )),
+        "{by_mesh}"
+    );
+    let by_comparison = refused(&["eval", r, "--folds", "100000", "--split", "comparison"]);
+    assert!(
+        by_comparison
+            .contains("--folds 100000 is more than its 300 comparisons: use --folds 300 or fewer"),
+        "{by_comparison}"
+    );
+}
