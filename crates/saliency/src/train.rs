@@ -145,6 +145,11 @@ impl Default for TrainOptions {
     }
 }
 
+/// The most weights (biases included) a network may have: 50 million, 0.8 GB in training. The
+/// default profiles have about 160,000; `--hidden 100000000` asked for 90 GB and the allocation
+/// aborted the process instead of failing with a message.
+pub const MAX_WEIGHTS: u64 = 50_000_000;
+
 impl TrainOptions {
     /// Checks the settings against each other.
     pub fn validate(&self) -> Result<(), SaliencyError> {
@@ -155,6 +160,18 @@ impl TrainOptions {
             return bad(format!(
                 "layer sizes {:?}: give at least two positive sizes ending in 1",
                 self.sizes
+            ));
+        }
+        let weights: u128 = self
+            .sizes
+            .windows(2)
+            .map(|w| (w[0] as u128 + 1) * w[1] as u128)
+            .sum();
+        if weights > MAX_WEIGHTS as u128 {
+            return bad(format!(
+                "layer sizes {:?}: {weights} weights, more than the {MAX_WEIGHTS} a network may have here (each weight takes 16 bytes in training with its gradient and Adam's moments, so these would need {:.0} GB); use smaller --hidden layers, or a coarser patch (a larger --stride-px)",
+                self.sizes,
+                weights as f64 * 16.0 / 1e9
             ));
         }
         if self.sizes[0] != self.patch.inputs() {
@@ -744,5 +761,30 @@ impl OptimizerState {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Regression: `tactile train --hidden 100000000` aborted on a 90 GB allocation.
+    #[test]
+    fn a_network_too_large_to_train_is_refused_with_its_size() {
+        let mut o = TrainOptions::default();
+        o.validate().unwrap();
+        let inputs = o.sizes[0];
+        o.sizes = vec![inputs, 100_000_000, 1];
+        let message = o.validate().unwrap_err().to_string();
+        assert!(
+            message.contains("22700000001 weights, more than the 50000000")
+                && message.contains("363 GB")
+                && message.contains("smaller --hidden"),
+            "{message}"
+        );
+        // Just under the cap is taken.
+        let hidden = (MAX_WEIGHTS as usize - 1) / (inputs + 2);
+        o.sizes = vec![inputs, hidden, 1];
+        o.validate().unwrap();
     }
 }
