@@ -477,16 +477,13 @@ fn bad_eval_arguments_exit_2() {
 fn more_folds_than_there_is_to_hold_out_is_refused_with_the_most_that_works() {
     let rankings = data().join("touch/rankings.jsonl");
     let r = rankings.to_str().unwrap();
-    let meshes = std::fs::read_dir(data().join("touch/meshes"))
+    // The meshes the file names, as `tactile eval` counts them.
+    let meshes = std::fs::read_to_string(&rankings)
         .unwrap()
-        .filter(|e| {
-            e.as_ref()
-                .unwrap()
-                .path()
-                .extension()
-                .is_some_and(|x| x == "obj")
-        })
-        .count();
+        .lines()
+        .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap()["mesh"].to_string())
+        .collect::<std::collections::BTreeSet<_>>()
+        .len();
     let refused = |args: &[&str]| {
         let out = tactile(args);
         assert_eq!(out.status.code(), Some(2), "{args:?}");
