@@ -506,3 +506,31 @@ fn more_folds_than_there_is_to_hold_out_is_refused_with_the_most_that_works() {
         "{by_comparison}"
     );
 }
+
+/// Regression: `--mm-per-pixel` without `--scale physical` was taken and ignored without a word
+/// (`--mm-per-pixel 0` trained a model as if it were not there).
+#[test]
+fn mm_per_pixel_without_physical_scale_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = dir.path().join("m.model.json");
+    let rankings = data().join("touch/rankings.jsonl");
+    let args = [
+        "train",
+        rankings.to_str().unwrap(),
+        "-o",
+        model.to_str().unwrap(),
+        "--mm-per-pixel",
+        "0.5",
+    ];
+    let out = tactile(&[&args[..], TRAIN_FAST].concat());
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--mm-per-pixel 0.5 applies with --scale physical only"),
+        "{err}"
+    );
+    assert!(!model.exists());
+    // With the scale it asks for, it trains.
+    train_touch(&model, &["--scale", "physical", "--mm-per-pixel", "0.5"]);
+    assert!(model.exists());
+}

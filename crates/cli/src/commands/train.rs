@@ -96,9 +96,10 @@ pub struct TrainSettings {
     /// Depth image scale.
     #[arg(long, value_enum, default_value_t = ScaleArg::Fit)]
     pub scale: ScaleArg,
-    /// Millimetres per pixel for --scale physical.
-    #[arg(long, default_value_t = 1.0, value_name = "MM")]
-    pub mm_per_pixel: f32,
+    /// Millimetres per pixel for --scale physical (default 1; refused with --scale fit, which
+    /// sizes every view to the mesh).
+    #[arg(long, value_name = "MM")]
+    pub mm_per_pixel: Option<f32>,
     /// Depth image size in pixels (the minimum size in physical scale).
     #[arg(long, default_value_t = 300, value_name = "PX")]
     pub image_px: u32,
@@ -255,9 +256,14 @@ impl TrainSettings {
             OptimizerArg::Paper => Optimizer::Paper,
             OptimizerArg::Adam => Optimizer::adam(),
         };
-        let scale = match a.scale {
-            ScaleArg::Fit => ScaleMode::default(),
-            ScaleArg::Physical => ScaleMode::physical(a.mm_per_pixel),
+        let scale = match (a.scale, a.mm_per_pixel) {
+            (ScaleArg::Fit, Some(mm)) => {
+                return Err(bad_input(format!(
+                    "--mm-per-pixel {mm} applies with --scale physical only: the default --scale fit sizes every view to the mesh; add --scale physical or drop --mm-per-pixel"
+                )));
+            }
+            (ScaleArg::Fit, None) => ScaleMode::default(),
+            (ScaleArg::Physical, mm) => ScaleMode::physical(mm.unwrap_or(1.0)),
         };
         let directions = if a.views.eq_ignore_ascii_case("cube14") {
             Directions::Cube14
