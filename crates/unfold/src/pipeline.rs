@@ -240,6 +240,9 @@ pub struct PapercraftReport {
     /// Cut edges left without a tab because no island cut could make room (0 unless a face is
     /// degenerate).
     pub edges_without_tab: usize,
+    /// The median length of the face sides on paper, mm (every side of every face counted):
+    /// under about 1.5 mm a net is too small to cut, fold and number by hand.
+    pub median_edge_mm: f64,
     /// The smallest tab height and edge-number size used, mm.
     pub smallest_tab_mm: Option<f64>,
     pub smallest_number_mm: Option<f64>,
@@ -376,6 +379,16 @@ fn without_trailing_zeros(s: String) -> String {
     } else {
         s
     }
+}
+
+/// The median of `values` (the upper one of an even count), 0 for none.
+fn median(values: &[f64]) -> f64 {
+    if values.is_empty() {
+        return 0.0;
+    }
+    let mut v = values.to_vec();
+    let mid = v.len() / 2;
+    *v.select_nth_unstable_by(mid, f64::total_cmp).1
 }
 
 fn to_page(p: DVec2, page: &PageSpec) -> [f64; 2] {
@@ -869,6 +882,7 @@ pub fn papercraft(
         joins: net.stats,
         merges: merge_stats,
         edges_without_tab: untabbed,
+        median_edge_mm: median(&gluing.length),
         smallest_tab_mm: tabs.iter().map(|t| t.height).reduce(f64::min),
         smallest_number_mm: smallest_number,
         overlaps,

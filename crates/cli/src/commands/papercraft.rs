@@ -369,9 +369,8 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
         counted(r.tabs, "tab"),
         args.out.display()
     ));
-    if let Some(median) = median_paper_edge_mm(&simplified.mesh, r.scale)
-        && median < SMALLEST_HANDY_EDGE_MM
-    {
+    let median = r.median_edge_mm;
+    if median < SMALLEST_HANDY_EDGE_MM {
         ui.note(format!(
             "edges are {} mm long on paper (the median): too small to cut, fold and number by hand; make the model larger (--height-mm, --scale) or use fewer faces (--faces)",
             if median >= 0.01 {
@@ -394,27 +393,6 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
 /// hand (at 5,000 faces on a 100 mm model edges are about 2 mm, which builders already find
 /// fiddly; see ../shared/docs/papercraft-peer.md).
 const SMALLEST_HANDY_EDGE_MM: f64 = 1.5;
-
-/// The median length of the mesh's face sides at `scale`, paper mm (None for no faces).
-fn median_paper_edge_mm(mesh: &mesh::Mesh, scale: f64) -> Option<f64> {
-    let p = &mesh.positions;
-    let mut lengths: Vec<f64> = mesh
-        .faces
-        .iter()
-        .flat_map(|f| {
-            (0..3).map(move |k| {
-                let (a, b) = (p[f[k] as usize], p[f[(k + 1) % 3] as usize]);
-                a.distance(b) as f64 * scale
-            })
-        })
-        .collect();
-    if lengths.is_empty() {
-        return None;
-    }
-    let mid = lengths.len() / 2;
-    let (_, m, _) = lengths.select_nth_unstable_by(mid, f64::total_cmp);
-    Some(*m)
-}
 
 /// `#rrggbb` as sRGB bytes (grey when it is not one).
 fn parse_hex(c: &str) -> [u8; 3] {
