@@ -8,7 +8,7 @@
 //! the held-out fold.
 
 use crate::metrics::{ErrorCount, pairwise_error};
-use crate::splits::{Split, assign_folds};
+use crate::splits::{Split, assign_folds, most_folds};
 use progress::Progress;
 use rankings::Pair;
 use rayon::prelude::*;
@@ -95,6 +95,17 @@ pub fn cross_validate(
     options: &CvOptions,
     progress: &dyn Progress,
 ) -> Result<CvResult, String> {
+    let most = most_folds(pairs, options.split);
+    if options.folds > most {
+        let by = match options.split {
+            Split::Comparison => "comparison",
+            Split::Mesh => "mesh",
+        };
+        return Err(format!(
+            "{} folds split by {by} leave folds empty: there is enough to hold out for {most} at most",
+            options.folds
+        ));
+    }
     let fold = assign_folds(
         pairs,
         families.len(),

@@ -15,6 +15,20 @@ pub enum Split {
     Mesh,
 }
 
+/// The most folds `split` can fill, each holding out at least one comparison (split by
+/// comparison) or one mesh (split by mesh): past it some folds are empty, and a split by mesh
+/// of one mesh scored "0.0%" on no samples at all.
+pub fn most_folds(pairs: &[Pair], split: Split) -> usize {
+    match split {
+        Split::Comparison => pairs.len(),
+        Split::Mesh => pairs
+            .iter()
+            .map(|p| p.mesh)
+            .collect::<std::collections::BTreeSet<_>>()
+            .len(),
+    }
+}
+
 /// The fold (0..folds) of every pair.
 pub fn assign_folds(
     pairs: &[Pair],
@@ -62,6 +76,14 @@ mod tests {
                 line: i as u32,
             })
             .collect()
+    }
+
+    #[test]
+    fn most_folds_counts_comparisons_or_meshes() {
+        let p = pairs(40, 3);
+        assert_eq!(most_folds(&p, Split::Comparison), 40);
+        assert_eq!(most_folds(&p, Split::Mesh), 3);
+        assert_eq!(most_folds(&[], Split::Mesh), 0);
     }
 
     #[test]

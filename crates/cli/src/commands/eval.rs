@@ -218,28 +218,31 @@ fn run_cv(rankings: &Path, folds: usize, args: &Args, ui: &Ui) -> Result<()> {
         SplitArg::Mesh => vec![Split::Mesh],
         SplitArg::Both => vec![Split::Comparison, Split::Mesh],
     };
-    // Every fold must hold something out: more folds than comparisons (or, split by mesh,
-    // than meshes) left folds empty, and a split by mesh of one mesh reported "0.0% error" on
-    // no samples at all.
-    if splits.contains(&Split::Comparison) && pairs.len() < folds {
-        return Err(bad_input(format!(
-            "{}: --folds {folds} is more than its {}: use --folds {} or fewer",
-            loaded.name,
-            counted(pairs.len(), "comparison"),
-            pairs.len().max(2)
-        )));
-    }
-    if splits.contains(&Split::Mesh) && loaded.meshes.len() < folds {
-        return Err(bad_input(format!(
-            "{}: split by mesh, --folds {folds} needs {folds} meshes to hold out, but the file has {}: use {}--split comparison",
-            loaded.name,
-            counted(loaded.meshes.len(), "mesh"),
-            if loaded.meshes.len() >= 2 {
-                format!("--folds {} or ", loaded.meshes.len())
-            } else {
-                String::new()
-            }
-        )));
+    // Every fold must hold something out (eval::splits::most_folds), checked before the
+    // data is prepared for training.
+    for &split in &splits {
+        let most = eval::splits::most_folds(pairs, split);
+        if folds <= most {
+            continue;
+        }
+        return Err(bad_input(match split {
+            Split::Comparison => format!(
+                "{}: --folds {folds} is more than its {}: use --folds {} or fewer",
+                loaded.name,
+                counted(most, "comparison"),
+                most.max(2)
+            ),
+            Split::Mesh => format!(
+                "{}: split by mesh, --folds {folds} needs {folds} meshes to hold out, but the file has {}: use {}--split comparison",
+                loaded.name,
+                counted(most, "mesh"),
+                if most >= 2 {
+                    format!("--folds {most} or ")
+                } else {
+                    String::new()
+                }
+            ),
+        }));
     }
     if args.c_grid.is_empty() || args.c_grid.iter().any(|c| !(*c > 0.0 && c.is_finite())) {
         return Err(bad_input(
