@@ -410,6 +410,36 @@ fn a_page_too_small_names_tabs_only_when_there_are_tabs_and_a_short_scale() {
     );
 }
 
+/// Regression: `--tab-height-mm` and `--min-tab-mm` with `--tabs none` were taken and ignored
+/// without a word (a net without tabs, whatever size was asked for).
+#[test]
+fn tab_sizes_without_tabs_are_refused_not_ignored() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = write(dir.path(), "ball.obj", &sphere_obj(8, 10, false));
+    let sal = height_saliency(&mesh);
+    let out = dir.path().join("net");
+    for flag in ["--tab-height-mm", "--min-tab-mm"] {
+        let r = papercraft(&mesh, &sal, &out, &["--tabs", "none", flag, "3"]);
+        assert_eq!(r.status.code(), Some(2), "{flag}");
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert!(
+            err.contains(flag) && err.contains("--tabs none") && err.contains("leave"),
+            "{flag}: {err}"
+        );
+        assert!(!out.exists(), "{flag}: no output after a refusal");
+    }
+    // Without tabs and without sizes the net is made; with tabs the sizes are taken.
+    let r = papercraft(&mesh, &sal, &out, &["--tabs", "none"]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let r = papercraft(
+        &mesh,
+        &sal,
+        &out,
+        &["--tabs", "both", "--tab-height-mm", "3"],
+    );
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+}
+
 /// Regression: a mesh of 3 faces kept open, with no `--faces` given, was refused as "asked for 3
 /// faces", a request the user never made.
 #[test]

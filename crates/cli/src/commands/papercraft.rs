@@ -97,13 +97,14 @@ pub struct Args {
     /// Glue tabs: one per cut edge, on both sides, or none.
     #[arg(long, value_enum, default_value = "one")]
     pub tabs: TabsArg,
-    /// Full glue-tab height, mm.
-    #[arg(long, default_value_t = 5.0, value_name = "MM")]
-    pub tab_height_mm: f64,
-    /// The lowest glue tab allowed, mm: a tab that would shrink below it goes to the other side
-    /// of its edge, or the island is cut to make room (short edges get steep, narrow flaps).
-    #[arg(long, default_value_t = 1.0, value_name = "MM")]
-    pub min_tab_mm: f64,
+    /// Full glue-tab height, mm [default: 5]. Not with `--tabs none`.
+    #[arg(long, value_name = "MM")]
+    pub tab_height_mm: Option<f64>,
+    /// The lowest glue tab allowed, mm [default: 1]: a tab that would shrink below it goes to the
+    /// other side of its edge, or the island is cut to make room (short edges get steep, narrow
+    /// flaps). Not with `--tabs none`.
+    #[arg(long, value_name = "MM")]
+    pub min_tab_mm: Option<f64>,
     /// Leave holes in open meshes open (their edges become free cut edges) instead of capping them.
     #[arg(long)]
     pub keep_holes: bool,
@@ -119,6 +120,19 @@ pub struct Args {
     pub out: PathBuf,
     #[command(flatten)]
     pub units: UnitsArg,
+}
+
+impl Args {
+    /// `--tab-height-mm`, or the tabs' default.
+    fn tab_height(&self) -> f64 {
+        self.tab_height_mm
+            .unwrap_or(TabOptions::default().height_mm)
+    }
+    /// `--min-tab-mm`, or the tabs' default.
+    fn min_tab(&self) -> f64 {
+        self.min_tab_mm
+            .unwrap_or(TabOptions::default().min_height_mm)
+    }
 }
 
 pub fn run(args: Args, ui: &Ui) -> Result<()> {
@@ -151,16 +165,30 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
             "--height-mm {h}: give a positive number of mm"
         )));
     }
-    if !(args.tab_height_mm > 0.0 && args.tab_height_mm.is_finite()) {
+    // Tab sizes mean nothing without tabs: said, not ignored.
+    if matches!(args.tabs, TabsArg::None) {
+        for (given, flag) in [
+            (args.tab_height_mm, "--tab-height-mm"),
+            (args.min_tab_mm, "--min-tab-mm"),
+        ] {
+            if given.is_some() {
+                return Err(bad_input(format!(
+                    "{flag} with --tabs none: a net without tabs has no tab size; leave {flag} out, or ask for tabs with --tabs one or --tabs both"
+                )));
+            }
+        }
+    }
+    let tab_height_mm = args.tab_height();
+    let min_tab_mm = args.min_tab();
+    if !(tab_height_mm > 0.0 && tab_height_mm.is_finite()) {
         return Err(bad_input("--tab-height-mm: give a positive number of mm"));
     }
-    if !(args.min_tab_mm >= 0.0 && args.min_tab_mm.is_finite()) {
+    if !(min_tab_mm >= 0.0 && min_tab_mm.is_finite()) {
         return Err(bad_input("--min-tab-mm: give a number of mm, 0 or more"));
     }
-    if args.min_tab_mm > args.tab_height_mm {
+    if min_tab_mm > tab_height_mm {
         return Err(bad_input(format!(
-            "--min-tab-mm {} is above --tab-height-mm {}: the lowest tab allowed cannot be taller than a full tab; lower it or raise --tab-height-mm",
-            args.min_tab_mm, args.tab_height_mm
+            "--min-tab-mm {min_tab_mm} is above --tab-height-mm {tab_height_mm}: the lowest tab allowed cannot be taller than a full tab; lower it or raise --tab-height-mm"
         )));
     }
 
@@ -258,8 +286,8 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
                 TabsArg::Both => TabMode::Both,
                 TabsArg::None => TabMode::None,
             },
-            height_mm: args.tab_height_mm,
-            min_height_mm: args.min_tab_mm,
+            height_mm: tab_height_mm,
+            min_height_mm: min_tab_mm,
             ..TabOptions::default()
         },
         title: title.clone(),
@@ -383,7 +411,8 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
     if r.edges_without_tab > 0 {
         ui.note(format!(
             "{} cut edges have no tab: not even a single face left room for a tab of {} mm (--min-tab-mm) on either side; glue them edge to edge with tape, or give a larger --scale or a lower --min-tab-mm",
-            r.edges_without_tab, args.min_tab_mm
+            r.edges_without_tab,
+            args.min_tab()
         ));
     }
     Ok(())
@@ -725,16 +754,18 @@ fn html_report(
         ),
         (
             "tabs".into(),
-            format!(
-                "{}, {} mm high, at least {} mm",
+            {
+                let sizes = format!(
+                    "{} mm high, at least {} mm",
+                    args.tab_height(),
+                    args.min_tab()
+                );
                 match args.tabs {
-                    TabsArg::One => "one per cut edge",
-                    TabsArg::Both => "on both sides of each cut edge",
-                    TabsArg::None => "none",
-                },
-                args.tab_height_mm,
-                args.min_tab_mm
-            ),
+                    TabsArg::One => format!("one per cut edge, {sizes}"),
+                    TabsArg::Both => format!("on both sides of each cut edge, {sizes}"),
+                    TabsArg::None => "none".into(),
+                }
+            },
         ),
         (
             "holes".into(),
