@@ -69,7 +69,7 @@ fn render_writes_png_ply_and_glb() {
         ("grip", "glb"),
     ] {
         let out = dir.path().join(format!("{style}.{ext}"));
-        let r = tactile(&[
+        let mut args = vec![
             "render",
             s(&mesh),
             "--saliency",
@@ -80,11 +80,13 @@ fn render_writes_png_ply_and_glb() {
             "front,30:20",
             "--size",
             "120",
-            "--clusters",
-            "3",
-            "-o",
-            s(&out),
-        ]);
+        ];
+        // Only where clusters are drawn (heat and wear shade by the saliency itself).
+        if matches!(style, "clusters" | "grip") {
+            args.extend(["--clusters", "3"]);
+        }
+        args.extend(["-o", s(&out)]);
+        let r = tactile(&args);
         assert!(
             r.status.success(),
             "{style}: {}",
@@ -104,6 +106,39 @@ fn render_writes_png_ply_and_glb() {
             }
         }
     }
+}
+
+/// Regression: `--clusters` with the heat or wear style on a PNG or PLY was taken and ignored
+/// without a word (those styles shade by the saliency, not by clusters).
+#[test]
+fn clusters_where_no_style_draws_them_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mesh, sal, _) = fixture(dir.path());
+    let run = |style: &str, out: &Path| {
+        tactile(&[
+            "render",
+            s(&mesh),
+            "--saliency",
+            s(&sal),
+            "--style",
+            style,
+            "--size",
+            "64",
+            "--clusters",
+            "3",
+            "-o",
+            s(out),
+        ])
+    };
+    for (style, ext) in [("heat", "png"), ("wear", "png"), ("heat", "ply")] {
+        let out = dir.path().join(format!("{style}.{ext}"));
+        let r = run(style, &out);
+        assert_bad(&r, &format!("--clusters with --style {style}"), &out);
+    }
+    // A .glb's materials are clusters in every style.
+    let out = dir.path().join("heat.glb");
+    let r = run("heat", &out);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
 }
 
 #[test]

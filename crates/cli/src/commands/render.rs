@@ -112,9 +112,11 @@ pub struct Args {
     /// shinier where handled most; grip: a grip texture on the most salient cluster.
     #[arg(long, default_value = "heat")]
     pub style: Style,
-    /// Number of material clusters (clusters and grip styles, and glTF materials).
-    #[arg(long, default_value_t = 4, value_name = "K")]
-    pub clusters: usize,
+    /// Number of material clusters [default: 4]: for the clusters and grip styles, and the
+    /// materials of a .glb; with the heat or wear style on a PNG or PLY it has nothing to do and
+    /// is refused.
+    #[arg(long, value_name = "K")]
+    pub clusters: Option<usize>,
     /// Lines over the shading.
     #[arg(long, value_enum, default_value = "outline")]
     pub edges: EdgesArg,
@@ -158,8 +160,18 @@ fn output_kind(path: &Path) -> Result<Out> {
 pub fn run(args: Args, ui: &Ui) -> Result<()> {
     let kind = output_kind(&args.output)?;
     args.look.check()?;
-    if args.clusters == 0 {
+    let clusters = args.clusters.unwrap_or(StyleOptions::default().clusters);
+    if clusters == 0 {
         return Err(bad_input("--clusters 0: use at least 1"));
+    }
+    if args.clusters.is_some()
+        && matches!(args.style, Style::Heat | Style::Wear)
+        && !matches!(kind, Out::Glb)
+    {
+        return Err(bad_input(format!(
+            "--clusters with --style {}: that style shades by the saliency itself, so the clusters would not be used; leave --clusters out, or ask for --style clusters or --style grip (or a .glb, whose materials are clusters)",
+            args.style.name()
+        )));
     }
     let source = args.look.saliency.source()?;
     let input = load_mesh(&args.mesh, args.look.units.units, ui)?;
@@ -169,7 +181,7 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
     let origin = args.look.origin(&args.mesh);
     let style_options = StyleOptions {
         colormap: args.look.colormap,
-        clusters: args.clusters,
+        clusters,
         value_label: report::value_label(source.modality()),
         ..StyleOptions::default()
     };
@@ -245,7 +257,7 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
                 None => render::saliency_clusters(
                     mesh,
                     &values,
-                    args.clusters,
+                    clusters,
                     style_options.islands.as_ref(),
                 )
                 .map_err(|e| bad_input(format!("{origin}: {e}")))?,
