@@ -94,13 +94,22 @@ fn repair_fixes_a_flipped_face_and_writes_every_format() {
 #[test]
 fn a_failed_repair_leaves_no_file() {
     let dir = tempfile::tempdir().unwrap();
-    let out_path = dir.path().join("missing_folder/out.stl");
+    // A name the file system takes (240 bytes) but whose temporary name beside it is too long
+    // (over 255), so writing fails after the repair (missing folders would be made; the tests
+    // run as root, which no permission stops).
+    let out_path = dir.path().join(format!("{}.stl", "x".repeat(240)));
     let out = tactile()
         .args(["repair", "--units", "mm"])
         .arg(corpus("cube.obj"))
         .arg(&out_path)
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert!(!out_path.exists());
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0, "nothing left");
 }

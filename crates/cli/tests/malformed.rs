@@ -385,3 +385,99 @@ fn info_reports_on_a_mesh_outside_the_working_sizes_and_warns() {
     );
     assert!(String::from_utf8_lossy(&out.stdout).contains("faces"));
 }
+
+/// Regression: an output that could not be written (a folder named like the output file, a file
+/// named like the output folder, a file where a folder of the path should be) was found only
+/// when writing, after all the work (papercraft simplified and ran the model first), and exited
+/// 1 with the system's words ("File exists (os error 17)"). Now it is refused first, exit 2,
+/// naming the path and what is in the way.
+#[test]
+fn outputs_that_cannot_be_written_are_refused_before_the_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = |name: &str| dir.path().join(name).to_string_lossy().into_owned();
+    let mesh = d("mug.obj");
+    let made = tactile()
+        .args(["-q", "shapes", "mug", "--seed", "1", "-o", &mesh])
+        .output()
+        .unwrap();
+    assert!(made.status.success());
+    std::fs::write(d("afile"), b"x").unwrap();
+    std::fs::create_dir(d("folder.png")).unwrap();
+    let cases: Vec<(Vec<String>, String, &str)> = vec![
+        (
+            vec![
+                "papercraft".into(),
+                mesh.clone(),
+                "--model".into(),
+                "grasp".into(),
+                "--units".into(),
+                "mm".into(),
+            ],
+            d("afile"),
+            "a file of that name exists",
+        ),
+        (
+            vec![
+                "views".into(),
+                mesh.clone(),
+                "--model".into(),
+                "grasp".into(),
+                "--units".into(),
+                "mm".into(),
+            ],
+            d("afile/views"),
+            "is a file, not a folder",
+        ),
+        (
+            vec![
+                "render".into(),
+                mesh.clone(),
+                "--model".into(),
+                "grasp".into(),
+                "--units".into(),
+                "mm".into(),
+            ],
+            d("folder.png"),
+            "a folder of that name exists",
+        ),
+        (
+            vec![
+                "render".into(),
+                mesh.clone(),
+                "--model".into(),
+                "grasp".into(),
+                "--units".into(),
+                "mm".into(),
+            ],
+            d("afile/x.png"),
+            "is a file, not a folder",
+        ),
+        (
+            vec!["shapes".into(), "mug".into()],
+            d("afile/m.obj"),
+            "is a file, not a folder",
+        ),
+    ];
+    for (args, out, needle) in cases {
+        let r = tactile().args(&args).args(["-o", &out]).output().unwrap();
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "{args:?} -o {out}: {err}");
+        assert!(
+            err.contains(&out) && err.contains(needle),
+            "{args:?}: {err}"
+        );
+        // Refused before the work: nothing was loaded, simplified or computed first.
+        assert!(
+            !err.contains("simplified") && !err.contains("saliency:") && !err.contains("up is"),
+            "{args:?}: work done before the refusal: {err}"
+        );
+    }
+    // A missing folder on the way is made, as for output folders.
+    let deep = d("new/deeper/m.obj");
+    let r = tactile()
+        .args(["-q", "shapes", "mug", "-o", &deep])
+        .output()
+        .unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert!(Path::new(&deep).is_file());
+}

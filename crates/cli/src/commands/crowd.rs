@@ -73,6 +73,7 @@ fn check_share(name: &str, v: f64) -> Result<()> {
 }
 
 pub fn run(args: Args, ui: &Ui) -> Result<()> {
+    crate::fsutil::check_output_dir(&args.out)?;
     check_share("hit-share", args.hit_share)?;
     check_share("careless-share", args.careless_share)?;
     check_share("spammer-share", args.spammer_share)?;

@@ -100,6 +100,9 @@ pub struct Args {
 }
 
 pub fn run(args: Args, ui: &Ui) -> Result<()> {
+    if let Some(dir) = &args.output {
+        crate::fsutil::check_output_dir(dir)?;
+    }
     if let Some(ndcg) = &args.ndcg {
         let model = args
             .model

@@ -131,6 +131,7 @@ fn saliency_beside(mesh: &Path) -> Option<PathBuf> {
 }
 
 fn make(a: MakeArgs, ui: &Ui) -> Result<()> {
+    crate::fsutil::check_output_dir(&a.out)?;
     let modality = a.modality.trim().to_string();
     if modality.is_empty() {
         return Err(bad_input("--modality is empty"));
@@ -329,6 +330,10 @@ fn known_pairs(
 }
 
 fn ingest(a: IngestArgs, ui: &Ui) -> Result<()> {
+    crate::fsutil::check_output_file(&a.out)?;
+    if let Some(r) = &a.report {
+        crate::fsutil::check_output_file(r)?;
+    }
     let manifest_path = a.hits.join("manifest.json");
     crate::input::check_readable(&manifest_path)?;
     let manifest = hits::Manifest::from_json(&std::fs::read(&manifest_path)?)

@@ -136,6 +136,7 @@ impl Args {
 }
 
 pub fn run(args: Args, ui: &Ui) -> Result<()> {
+    crate::fsutil::check_output_dir(&args.out)?;
     let source = args.saliency.source()?;
     let input = load_mesh(&args.mesh, args.units.units, ui)?;
     // A values file describes the input mesh: simplification carries it. A model runs on the

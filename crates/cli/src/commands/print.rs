@@ -69,6 +69,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args, ui: &Ui) -> Result<()> {
+    crate::fsutil::check_output_dir(&args.output)?;
     let set = load_materials(&args.materials)?;
     let source = args.saliency.source()?;
     let input = load_mesh(&args.mesh, args.units.units, ui)?;

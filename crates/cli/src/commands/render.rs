@@ -159,6 +159,7 @@ fn output_kind(path: &Path) -> Result<Out> {
 
 pub fn run(args: Args, ui: &Ui) -> Result<()> {
     let kind = output_kind(&args.output)?;
+    crate::fsutil::check_output_file(&args.output)?;
     args.look.check()?;
     let clusters = args.clusters.unwrap_or(StyleOptions::default().clusters);
     if clusters == 0 {

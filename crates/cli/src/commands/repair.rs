@@ -24,6 +24,7 @@ pub struct Args {
 
 pub fn run(args: Args, ui: &Ui) -> Result<()> {
     let format = output_format(&args.output)?;
+    crate::fsutil::check_output_file(&args.output)?;
     let input = load_mesh(&args.input, args.units.units, ui)?;
     let options = RepairOptions {
         weld_tolerance_mm: args.weld_tolerance,

@@ -70,6 +70,9 @@ enum Kind {
 }
 
 pub fn run(args: Args, ui: &Ui) -> Result<()> {
+    if let Some(p) = &args.output {
+        crate::fsutil::check_output_file(p)?;
+    }
     let kind = match &args.output {
         None => Kind::Csv,
         Some(p) => match p

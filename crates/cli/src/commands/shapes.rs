@@ -56,6 +56,7 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
         .output
         .ok_or_else(|| bad_input("give the output file with -o FILE (.obj, .ply, .stl or .off)"))?;
     let format = output_format(&output)?;
+    crate::fsutil::check_output_file(&output)?;
     let shape = shapes::generate(family, args.seed)?;
     let mesh = if args.rotate {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(args.seed);
@@ -77,10 +78,6 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
             "part".into(),
             shape.vertex_part().iter().map(|&p| p as f32).collect(),
         );
-    }
-    if let Some(dir) = output.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| bad_input(format!("cannot create the folder {}: {e}", dir.display())))?;
     }
     write_atomic(&output, |w| meshio::write(w, format, &mesh, &attributes))?;
     let parts: Vec<&str> = shape.parts.iter().map(|p| p.name.as_str()).collect();

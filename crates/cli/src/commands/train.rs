@@ -334,6 +334,20 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
         .loss_svg
         .clone()
         .unwrap_or_else(|| beside(&args.output, ".loss.svg"));
+    for file in [
+        Some(&args.output),
+        Some(&loss_csv),
+        Some(&loss_svg),
+        args.summary.as_ref(),
+    ]
+    .into_iter()
+    .flatten()
+    {
+        crate::fsutil::check_output_file(file)?;
+    }
+    if let Some(dir) = &args.export_pool {
+        crate::fsutil::check_output_dir(dir)?;
+    }
     let loaded = load_rankings(&args.rankings, args.units.units, ui)?;
     let LoadedRankings {
         name,

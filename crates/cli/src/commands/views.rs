@@ -32,6 +32,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args, ui: &Ui) -> Result<()> {
+    crate::fsutil::check_output_dir(&args.output)?;
     let (any_model, model_path) = load_model(&args.model)?;
     let model = any_model.deep(&model_path, "tactile views")?;
     let input = load_mesh(&args.mesh, args.units.units, ui)?;
