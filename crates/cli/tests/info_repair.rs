@@ -111,5 +111,9 @@ fn a_failed_repair_leaves_no_file() {
         String::from_utf8_lossy(&out.stderr)
     );
     assert!(!out_path.exists());
-    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0, "nothing left");
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        0,
+        "nothing left"
+    );
 }

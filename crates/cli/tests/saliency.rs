@@ -502,3 +502,69 @@ fn bad_models_and_meshes_exit_2() {
     );
     assert!(!out.exists());
 }
+
+/// Regression: `--blend-iterations 1000000000`, or a model file whose blend asks for that many
+/// passes, ran for days (the radius was capped at `MAX_PASSES`, the pass count was not); a model
+/// file's blend weight outside [0, 1] was taken (and clamped) without a word.
+#[test]
+fn blends_of_endless_passes_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let rankings = dataset(dir.path(), 30);
+    let model = dir.path().join("m.model.json");
+    ok(&train(&rankings, &model, 1));
+    let mesh = dir.path().join("meshes/box_0.obj");
+    let out = dir.path().join("out.csv");
+    bad(
+        &tactile(
+            &[
+                "saliency",
+                s(&mesh),
+                "--model",
+                s(&model),
+                "--blend-iterations",
+                "1000000000",
+                "-o",
+                s(&out),
+            ],
+            &[],
+        ),
+        "--blend-iterations 1000000000: give at most 4000",
+    );
+    let mut json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&model).unwrap()).unwrap();
+    for (blend, needle) in [
+        (
+            serde_json::json!({"iterations": 1000000000u32, "neighbour_weight": 0.5}),
+            "1000000000 blending passes",
+        ),
+        (
+            serde_json::json!({"iterations": 2, "neighbour_weight": 7.0}),
+            "neighbour weight 7",
+        ),
+    ] {
+        json["blend"] = blend;
+        let damaged = dir.path().join("blend.model.json");
+        std::fs::write(&damaged, json.to_string()).unwrap();
+        let r = tactile(
+            &["saliency", s(&mesh), "--model", s(&damaged), "-o", s(&out)],
+            &[],
+        );
+        bad(&r, "blend.model.json");
+        bad(&r, needle);
+    }
+    assert!(!out.exists());
+    // The most passes allowed still run.
+    ok(&tactile(
+        &[
+            "saliency",
+            s(&mesh),
+            "--model",
+            s(&model),
+            "--blend-iterations",
+            "4000",
+            "-o",
+            s(&out),
+        ],
+        &[],
+    ));
+}

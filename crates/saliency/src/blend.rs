@@ -88,6 +88,35 @@ impl Crease {
 pub const MAX_PASSES: u32 = 4000;
 
 impl BlendOptions {
+    /// Whether the numbers are in range (an error message that says which is not, otherwise):
+    /// at most [`MAX_PASSES`] passes (more would run for hours and change nothing: the map has
+    /// long been one value per connected piece), a weight in [0, 1], a radius of 0 or more.
+    pub fn check(&self) -> Result<(), String> {
+        if self.iterations > MAX_PASSES {
+            return Err(format!(
+                "{} blending passes: give at most {MAX_PASSES} (far fewer blur every part into its neighbours already)",
+                self.iterations
+            ));
+        }
+        if !(0.0..=1.0).contains(&self.neighbour_weight) {
+            return Err(format!(
+                "neighbour weight {}: give a number in [0, 1]",
+                self.neighbour_weight
+            ));
+        }
+        if let Some(r) = self.radius
+            && !(r >= 0.0 && r.is_finite())
+        {
+            return Err(format!(
+                "blend radius {r}: give a share of the bounding-box diagonal, 0 or more (0.08 is 8%)"
+            ));
+        }
+        match self.crease {
+            Some(c) => c.check(),
+            None => Ok(()),
+        }
+    }
+
     /// The passes these settings make on `mesh` (`iterations`, or those its radius takes).
     pub fn passes(&self, mesh: &Mesh) -> u32 {
         if self.radius.is_none() {

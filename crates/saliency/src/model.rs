@@ -246,8 +246,8 @@ impl Model {
         if self.modality.trim().is_empty() {
             return Err(ModelError::Damaged("the modality is empty".into()));
         }
-        if let Some(c) = self.blend.and_then(|b| b.crease) {
-            c.check()
+        if let Some(b) = self.blend {
+            b.check()
                 .map_err(|e| ModelError::Damaged(format!("its blend: {e}")))?;
         }
         for (l, layer) in n.layers.iter().enumerate() {

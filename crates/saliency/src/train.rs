@@ -185,15 +185,8 @@ impl TrainOptions {
                 self.patch.inputs()
             ));
         }
-        if let Some(r) = self.blend.and_then(|b| b.radius)
-            && !(r >= 0.0 && r.is_finite())
-        {
-            return bad(format!(
-                "blend radius {r}: give a share of the bounding-box diagonal, 0 or more (0.08 is 8%)"
-            ));
-        }
-        if let Some(c) = self.blend.and_then(|b| b.crease) {
-            c.check().map_err(SaliencyError::Options)?;
+        if let Some(b) = self.blend {
+            b.check().map_err(SaliencyError::Options)?;
         }
         if !(self.final_lr_fraction > 0.0 && self.final_lr_fraction <= 1.0) {
             return Err(SaliencyError::Options(format!(

@@ -92,6 +92,14 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
             }
         },
     };
+    if let Some(n) = args.blend_iterations
+        && n > saliency::blend::MAX_PASSES
+    {
+        return Err(bad_input(format!(
+            "--blend-iterations {n}: give at most {} (far fewer blur every part into its neighbours already)",
+            saliency::blend::MAX_PASSES
+        )));
+    }
     if let Some(w) = args.blend_weight
         && !(0.0..=1.0).contains(&w)
     {
