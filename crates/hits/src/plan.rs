@@ -41,7 +41,7 @@ pub struct MeshInput {
 #[derive(Clone, Debug, PartialEq)]
 pub struct MakeOptions {
     pub modality: String,
-    /// Images per HIT (default 24, the paper's).
+    /// Images per HIT (default 24, the paper's; at most [`MAX_PER_HIT`]).
     pub per_hit: usize,
     /// Control images per HIT (default 4).
     pub controls: usize,
@@ -53,14 +53,14 @@ pub struct MakeOptions {
     pub min_qualification_right: usize,
     /// Worked examples in the instructions (default 2, as figure 2a).
     pub examples: usize,
-    /// Pairs asked about per mesh (default 40).
+    /// Pairs asked about per mesh (default 40; 1 to [`MAX_PAIRS_PER_MESH`]).
     pub pairs_per_mesh: usize,
     /// Known pairs drawn from each trusted saliency map (default 8).
     pub known_per_mesh: usize,
     /// The URL `public/` will be served from, ending in `/` (default none: relative URLs).
     pub base_url: Option<String>,
     pub seed: u64,
-    /// Pixels across each view (default 400).
+    /// Pixels across each view (default 400; [`MIN_VIEW_PX`] to [`MAX_VIEW_PX`]).
     pub view_px: u32,
     pub pairs: PairOptions,
     pub obvious: ObviousOptions,
@@ -86,6 +86,17 @@ impl Default for MakeOptions {
         }
     }
 }
+
+/// The most images one HIT may hold: a worker answers each in a few seconds, and a HIT is meant
+/// to take minutes (the paper's had 24).
+pub const MAX_PER_HIT: usize = 200;
+/// The most pairs asked about per mesh (the paper asked about 113 per mesh on average: 17,000
+/// over 150 meshes); every pair is an image to draw and to pay a worker for.
+pub const MAX_PAIRS_PER_MESH: usize = 10_000;
+/// The view sizes allowed, pixels across each of an image's two views (a browser shows the
+/// pair side by side; far larger images are only slow to make and to load).
+pub const MIN_VIEW_PX: u32 = 32;
+pub const MAX_VIEW_PX: u32 = 2048;
 
 /// Why HITs cannot be made.
 #[derive(Debug, thiserror::Error)]
@@ -122,6 +133,16 @@ pub enum PlanError {
     NoPairs,
     #[error("--base-url must start with https:// or http:// and end with `/`: {0}")]
     BaseUrl(String),
+    #[error("--per-hit {0}: give at most {MAX_PER_HIT} images per HIT (the paper's had 24)")]
+    PerHit(usize),
+    #[error(
+        "--pairs-per-mesh {0}: give 1 to {MAX_PAIRS_PER_MESH} (each pair is an image to draw and pay for; the paper asked about 113 per mesh)"
+    )]
+    PairsPerMesh(usize),
+    #[error(
+        "--view-px {0}: give {MIN_VIEW_PX} to {MAX_VIEW_PX} pixels across each view (400 is the default)"
+    )]
+    ViewPx(u32),
 }
 
 /// Plans every image and HIT. `known` are trusted pairs from a rankings file (mesh indices into
@@ -377,6 +398,15 @@ fn check(meshes: &[MeshInput], o: &MakeOptions) -> Result<(), PlanError> {
                 vertices: m.mesh.positions.len(),
             });
         }
+    }
+    if o.per_hit > MAX_PER_HIT {
+        return Err(PlanError::PerHit(o.per_hit));
+    }
+    if !(1..=MAX_PAIRS_PER_MESH).contains(&o.pairs_per_mesh) {
+        return Err(PlanError::PairsPerMesh(o.pairs_per_mesh));
+    }
+    if !(MIN_VIEW_PX..=MAX_VIEW_PX).contains(&o.view_px) {
+        return Err(PlanError::ViewPx(o.view_px));
     }
     if o.per_hit <= o.controls {
         return Err(PlanError::Sizes {

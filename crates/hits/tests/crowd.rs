@@ -400,3 +400,58 @@ fn pairs_are_rounded_up_to_whole_hits() {
     assert_eq!(m.hits.len(), 2);
     assert!(m.hits.iter().all(|h| h.items.len() == 24), "{:?}", m.hits);
 }
+
+/// Regression: `--view-px 100000` aborted the process on a 40 GB allocation (and `--view-px 0`
+/// was reported as "only 0 known pairs usable"), `--pairs-per-mesh 100000000` and `--per-hit
+/// 1000000` ran for hours drawing pairs. Each is refused at once, naming the option and the range.
+#[test]
+fn sizes_past_what_a_hit_can_use_are_refused_before_the_views() {
+    let inputs = inputs();
+    for (options, needle) in [
+        (
+            MakeOptions {
+                view_px: 100_000,
+                ..MakeOptions::default()
+            },
+            "--view-px 100000: give 32 to 2048",
+        ),
+        (
+            MakeOptions {
+                view_px: 0,
+                ..MakeOptions::default()
+            },
+            "--view-px 0",
+        ),
+        (
+            MakeOptions {
+                pairs_per_mesh: 100_000_000,
+                ..MakeOptions::default()
+            },
+            "--pairs-per-mesh 100000000: give 1 to 10000",
+        ),
+        (
+            MakeOptions {
+                pairs_per_mesh: 0,
+                ..MakeOptions::default()
+            },
+            "--pairs-per-mesh 0",
+        ),
+        (
+            MakeOptions {
+                per_hit: 1_000_000,
+                ..MakeOptions::default()
+            },
+            "--per-hit 1000000: give at most 200",
+        ),
+    ] {
+        let e = hits::plan(&inputs, &[], &options, &progress::Silent).unwrap_err();
+        assert!(e.to_string().contains(needle), "{needle}: {e}");
+    }
+    // The smallest view allowed still makes HITs.
+    let options = MakeOptions {
+        view_px: hits::plan::MIN_VIEW_PX,
+        known_per_mesh: 12,
+        ..MakeOptions::default()
+    };
+    assert!(hits::plan(&inputs, &[], &options, &progress::Silent).is_ok());
+}
