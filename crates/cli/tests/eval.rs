@@ -507,6 +507,68 @@ fn more_folds_than_there_is_to_hold_out_is_refused_with_the_most_that_works() {
     );
 }
 
+/// Regression: `--inner-folds 0` chose the grid's first C with no fit at all, `--inner-folds
+/// 100000` fitted empty folds for hours, `--search-passes 0` was quietly taken as 1, and a
+/// `--c-grid` of 1e300 printed a 300-digit C and loss. Each is refused, before the patches are
+/// rendered, with what works.
+#[test]
+fn inner_searches_that_cannot_choose_c_are_refused_with_what_works() {
+    let rankings = data().join("touch/rankings.jsonl");
+    let r = rankings.to_str().unwrap();
+    let refused = |extra: &[&str], needle: &str| {
+        let args = [&["eval", r, "--folds", "5"], extra].concat();
+        let out = tactile(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+        err.into_owned()
+    };
+    refused(&["--inner-folds", "0"], "at least 2 inner folds");
+    refused(&["--inner-folds", "1"], "at least 2 inner folds");
+    refused(&["--search-passes", "0"], "need at least 1 of each");
+    refused(&["--search-view-pairs", "0"], "need at least 1 of each");
+    refused(&["--c-grid", "1,1e300"], "give numbers from 1e-9 to 1e9");
+    let err = refused(
+        &["--inner-folds", "100000", "--split", "comparison"],
+        "comparisons of the smallest training set: use --inner-folds",
+    );
+    // The most that works is a fifth fewer than the file's 300 comparisons, about.
+    let most: usize = err
+        .split("use --inner-folds ")
+        .nth(1)
+        .and_then(|t| t.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no count in: {err}"));
+    assert!((230..=250).contains(&most), "{err}");
+    refused(
+        &[
+            "--inner-folds",
+            &(most + 1).to_string(),
+            "--split",
+            "comparison",
+        ],
+        &format!("use --inner-folds {most} or fewer"),
+    );
+    // One C value needs no inner search, so no inner folds.
+    let out = tactile(&[
+        "eval",
+        r,
+        "--folds",
+        "5",
+        "--methods",
+        "ranksvm",
+        "--c-grid",
+        "10",
+        "--inner-folds",
+        "0",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
 /// Regression: `--mm-per-pixel` without `--scale physical` was taken and ignored without a word
 /// (`--mm-per-pixel 0` trained a model as if it were not there).
 #[test]

@@ -33,6 +33,24 @@ pub trait Ranker: Sync {
     ) -> Result<Box<dyn Scorer>, String>;
 }
 
+/// The most inner folds the search for C can fill under `options` (its folds, split and seed):
+/// the comparisons of the smallest outer training set, which the inner search splits by
+/// comparison. `mesh_count` as for [`cross_validate`] (its families' length).
+pub fn most_inner_folds(pairs: &[Pair], mesh_count: usize, options: &CvOptions) -> usize {
+    let fold = assign_folds(
+        pairs,
+        mesh_count,
+        options.folds,
+        options.split,
+        options.seed,
+    );
+    (0..options.folds as u32)
+        .filter(|&k| fold.contains(&k))
+        .map(|k| fold.iter().filter(|&&f| f != k).count())
+        .min()
+        .unwrap_or(0)
+}
+
 /// Settings for [`cross_validate`].
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct CvOptions {
@@ -134,6 +152,22 @@ pub fn cross_validate(
             })
         })
         .collect();
+    if options.c_grid.len() > 1 {
+        if options.inner_folds < 2 {
+            return Err(format!(
+                "{} inner folds cannot choose among {} C values: give at least 2",
+                options.inner_folds,
+                options.c_grid.len()
+            ));
+        }
+        let smallest = outer.iter().map(|o| o.train.len()).min().unwrap_or(0);
+        if options.inner_folds > smallest {
+            return Err(format!(
+                "{} inner folds leave folds empty: the smallest training set holds {smallest} comparisons",
+                options.inner_folds
+            ));
+        }
+    }
     let searcher = search.unwrap_or(ranker);
     let chosen: Vec<Chosen> = choose_c_all(searcher, &outer, options, progress)?;
     let finals: Vec<Result<ErrorCountsOfFold, String>> = outer

@@ -170,3 +170,33 @@ fn cross_validation_is_the_same_on_one_thread_and_on_several() {
     assert!(one.folds.iter().all(|f| f.inner_error.len() == 3));
     assert_eq!(one, run(3));
 }
+
+/// Regression: 0 or 1 inner folds "chose" the grid's first C without fitting anything (every C
+/// scored 0 errors on no samples), and more inner folds than a training set has comparisons ran
+/// fits on empty folds for hours. Both are refused; the most inner folds that fill is the
+/// smallest outer training set, and exactly that many runs.
+#[test]
+fn inner_folds_that_cannot_choose_c_are_refused() {
+    let (meshes, families, pairs) = ends_above_middles();
+    let pairs = &pairs[..60];
+    let ranker =
+        eval::linear::LinearRanker::new(&meshes, pairs, descriptors::FeatureOptions::default());
+    let run = |inner_folds: usize| {
+        let options = eval::cv::CvOptions {
+            c_grid: vec![1.0, 100.0],
+            inner_folds,
+            ..Default::default()
+        };
+        eval::cv::cross_validate(&ranker, None, pairs, &families, &options, &progress::Silent)
+    };
+    for few in [0, 1] {
+        let e = run(few).unwrap_err();
+        assert!(e.contains("give at least 2"), "{few}: {e}");
+    }
+    let most = eval::cv::most_inner_folds(pairs, families.len(), &eval::cv::CvOptions::default());
+    assert!((40..60).contains(&most), "{most}");
+    let e = run(most + 1).unwrap_err();
+    assert!(e.contains(&format!("holds {most} comparisons")), "{e}");
+    let done = run(most).unwrap();
+    assert!(done.folds.iter().all(|f| f.inner_error.len() == 2));
+}

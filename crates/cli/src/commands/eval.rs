@@ -212,6 +212,11 @@ fn model_table_markdown(t: &Table) -> String {
         + "\n"
 }
 
+/// The C values a grid may hold: RankSVM and the deep ranking's loss weight, where the solvers
+/// still work in f64 (far outside, the loss overflows or the fit ignores the data).
+const MIN_C: f64 = 1e-9;
+const MAX_C: f64 = 1e9;
+
 fn run_cv(rankings: &Path, folds: usize, args: &Args, ui: &Ui) -> Result<()> {
     let loaded = load_rankings(rankings, args.units.units, ui)?;
     let fam = families(&loaded);
@@ -247,10 +252,54 @@ fn run_cv(rankings: &Path, folds: usize, args: &Args, ui: &Ui) -> Result<()> {
             ),
         }));
     }
-    if args.c_grid.is_empty() || args.c_grid.iter().any(|c| !(*c > 0.0 && c.is_finite())) {
-        return Err(bad_input(
-            "--c-grid: give positive numbers, for example 0.01,0.1,1,10,100,1000,10000",
-        ));
+    if args.c_grid.is_empty() || args.c_grid.iter().any(|c| !(MIN_C..=MAX_C).contains(c)) {
+        return Err(bad_input(format!(
+            "--c-grid: give numbers from {MIN_C:e} to {MAX_C:e}, for example 0.01,0.1,1,10,100,1000,10000"
+        )));
+    }
+    // The inner search that chooses C needs folds it can fill, too.
+    if args.c_grid.len() > 1 {
+        if args.inner_folds < 2 {
+            return Err(bad_input(format!(
+                "--inner-folds {}: choosing among {} C values takes at least 2 inner folds (or give one C value in --c-grid)",
+                args.inner_folds,
+                args.c_grid.len()
+            )));
+        }
+        let (most, split) = splits
+            .iter()
+            .map(|&split| {
+                let options = CvOptions {
+                    folds,
+                    inner_folds: args.inner_folds,
+                    c_grid: args.c_grid.clone(),
+                    split,
+                    seed: args.fold_seed,
+                };
+                (
+                    eval::cv::most_inner_folds(pairs, fam.len(), &options),
+                    split,
+                )
+            })
+            .min_by_key(|&(most, _)| most)
+            .expect("at least one split");
+        if args.inner_folds > most {
+            return Err(bad_input(format!(
+                "{}: --inner-folds {} is more than the {most} comparisons of the smallest training set{}: use --inner-folds {most} or fewer",
+                loaded.name,
+                args.inner_folds,
+                match split {
+                    Split::Comparison => "",
+                    Split::Mesh => " (split by mesh)",
+                }
+            )));
+        }
+    }
+    if args.search_passes == 0 || args.search_view_pairs == 0 {
+        return Err(bad_input(format!(
+            "--search-passes {} --search-view-pairs {}: the inner search's fits need at least 1 of each",
+            args.search_passes, args.search_view_pairs
+        )));
     }
     let bar = ui.progress();
     let train_options = args.train.options()?;
@@ -264,8 +313,8 @@ fn run_cv(rankings: &Path, folds: usize, args: &Args, ui: &Ui) -> Result<()> {
                     eval::deep::DeepRanker::new(&loaded.meshes, pairs, train_options.clone(), &bar)
                         .map_err(|e| anyhow::Error::new(e).context(loaded.name.clone()))?;
                 let mut search = train_options.clone();
-                search.passes = args.search_passes.max(1);
-                search.view_pairs = args.search_view_pairs.max(1);
+                search.passes = args.search_passes;
+                search.view_pairs = args.search_view_pairs;
                 // The inner search scores the labelled vertices alone (blending needs every
                 // vertex of every mesh run through the network, for each of its many fits).
                 search.blend = None;
