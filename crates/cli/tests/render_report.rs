@@ -141,6 +141,46 @@ fn clusters_where_no_style_draws_them_are_refused() {
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
 }
 
+/// Regression: 200 views at 4096 px were drawn side by side into one 820,000 px wide figure: the
+/// process grew past 14 GB and ran on (`render` and `report` alike).
+#[test]
+fn figures_wider_than_viewers_open_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mesh, sal, _) = fixture(dir.path());
+    let views = vec!["front"; 200].join(",");
+    for (command, out) in [("render", "wide.png"), ("report", "wide.html")] {
+        let out = dir.path().join(out);
+        let r = tactile(&[
+            command,
+            s(&mesh),
+            "--saliency",
+            s(&sal),
+            "--view",
+            &views,
+            "--size",
+            "4096",
+            "-o",
+            s(&out),
+        ]);
+        assert_bad(&r, "give at most 7 views at this --size", &out);
+    }
+    // As many views as fit at a small size are drawn.
+    let out = dir.path().join("row.png");
+    let r = tactile(&[
+        "render",
+        s(&mesh),
+        "--saliency",
+        s(&sal),
+        "--view",
+        &["front"; 12].join(","),
+        "--size",
+        "64",
+        "-o",
+        s(&out),
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+}
+
 #[test]
 fn report_writes_one_html_file() {
     let dir = tempfile::tempdir().unwrap();

@@ -36,6 +36,11 @@ pub enum EdgesArg {
     Both,
 }
 
+/// The widest row of views drawn, pixels: the views sit side by side, and browsers (a canvas or
+/// an image) and most image viewers stop at 32,767 px, which leaves room for the legend (about
+/// half a view wide) beside 30,000.
+pub const MAX_FIGURE_PX: u32 = 30_000;
+
 /// Options shared by `render` and `report`: where values come from and how views look.
 #[derive(clap::Args, Debug, Clone)]
 pub struct LookArgs {
@@ -87,11 +92,20 @@ impl LookArgs {
         }
     }
 
-    pub fn check(&self) -> Result<()> {
+    /// Checks the numbers; `default_size` is the command's view size when --size is not given.
+    pub fn check(&self, default_size: u32) -> Result<()> {
         if let Some(s) = self.size
             && !(32..=4096).contains(&s)
         {
             return Err(bad_input(format!("--size {s}: use 32 to 4096 pixels")));
+        }
+        let size = self.size.unwrap_or(default_size);
+        if self.view.len() as u64 * size as u64 > MAX_FIGURE_PX as u64 {
+            return Err(bad_input(format!(
+                "--view gives {} views of {size} px: the views sit side by side, and more than {MAX_FIGURE_PX} px of them will not open in browsers and most image viewers; give at most {} views at this --size, or a smaller --size",
+                self.view.len(),
+                MAX_FIGURE_PX / size
+            )));
         }
         if let Some(n) = self.supersample
             && !(1..=8).contains(&n)
@@ -160,7 +174,7 @@ fn output_kind(path: &Path) -> Result<Out> {
 pub fn run(args: Args, ui: &Ui) -> Result<()> {
     let kind = output_kind(&args.output)?;
     crate::fsutil::check_output_file(&args.output)?;
-    args.look.check()?;
+    args.look.check(800)?;
     let clusters = args.clusters.unwrap_or(StyleOptions::default().clusters);
     if clusters == 0 {
         return Err(bad_input("--clusters 0: use at least 1"));

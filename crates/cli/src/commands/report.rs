@@ -36,7 +36,7 @@ pub struct Args {
 
 pub fn run(args: Args, ui: &Ui) -> Result<()> {
     crate::fsutil::check_output_file(&args.output)?;
-    args.look.check()?;
+    args.look.check(SuggestionOptions::default().figure.size)?;
     if args.clusters == Some(0) {
         return Err(bad_input("--clusters 0: use at least 1"));
     }
