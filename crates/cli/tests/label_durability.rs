@@ -161,6 +161,23 @@ fn bad_files_and_arguments_are_exit_code_2() {
     assert!(err.contains("missing.obj"), "{err}");
     let (code, err) = run(&["shape.obj", "--modality", " ", "--out", "l.jsonl"], d);
     assert_eq!(code, 2, "{err}");
+    // Regression: a blank question was shown as none, a blank worker written on every label.
+    for (flag, value) in [("--question", " "), ("--worker", "")] {
+        let (code, err) = run(
+            &[
+                "shape.obj",
+                "--modality",
+                "grasp",
+                flag,
+                value,
+                "--out",
+                "l.jsonl",
+            ],
+            d,
+        );
+        assert_eq!(code, 2, "{flag}: {err}");
+        assert!(err.contains(&format!("{flag} is empty")), "{err}");
+    }
     let (code, err) = run(
         &[
             "shape.obj",

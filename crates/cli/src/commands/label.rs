@@ -58,6 +58,21 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
             "--modality is empty: name the modality (grasp, press, touch, ...)",
         ));
     }
+    // Blank text would be shown (an empty question) or written on every label (worker "").
+    if args
+        .question
+        .as_deref()
+        .is_some_and(|q| q.trim().is_empty())
+    {
+        return Err(bad_input(
+            "--question is empty: give the question to show, or leave it out for the modality's own",
+        ));
+    }
+    if args.worker.as_deref().is_some_and(|w| w.trim().is_empty()) {
+        return Err(bad_input(
+            "--worker is empty: give an id for the labeller (for example initials), or leave it out",
+        ));
+    }
     if args.goal == 0 {
         return Err(bad_input("--goal must be at least 1"));
     }
