@@ -140,6 +140,17 @@ pub fn load_mesh_any_size(path: &Path, units: UnitsChoice, ui: &Ui) -> Result<In
     }
     if unit != Units::Mm {
         m.scale(unit.to_mm());
+        if !guessed {
+            let mm = bounding_box(&m.positions).size();
+            ui.note(format!(
+                "{}: read in {} (--units), working in millimetres: size {:.4} x {:.4} x {:.4} mm",
+                path.display(),
+                unit.name(),
+                mm.x,
+                mm.y,
+                mm.z
+            ));
+        }
     }
     Ok(Input {
         path: path.to_path_buf(),
