@@ -117,3 +117,32 @@ fn a_failed_repair_leaves_no_file() {
         "nothing left"
     );
 }
+
+/// Regression: a unit given other than millimetres was taken without a word (only a guessed
+/// unit was reported), so an inch model given `--units m` showed its wrong size only in the
+/// outputs. Now the note gives the size in millimetres; millimetres given say nothing.
+#[test]
+fn a_unit_given_says_the_size_it_makes() {
+    let run = |units: &str| {
+        let out = tactile()
+            .args(["info", "--units", units])
+            .arg(corpus("cube.obj"))
+            .output()
+            .unwrap();
+        assert!(out.status.success());
+        String::from_utf8_lossy(&out.stderr).into_owned()
+    };
+    let mm = |err: &str| -> f64 {
+        err.split("size ")
+            .nth(1)
+            .and_then(|t| t.split(' ').next())
+            .and_then(|n| n.parse().ok())
+            .unwrap_or_else(|| panic!("no size in: {err}"))
+    };
+    let inches = run("in");
+    assert!(inches.contains("read in inches (--units)"), "{inches}");
+    let cm = run("cm");
+    assert!(cm.contains("read in centimetres (--units)"), "{cm}");
+    assert!((mm(&inches) / mm(&cm) - 2.54).abs() < 1e-3, "{inches} {cm}");
+    assert_eq!(run("mm"), "");
+}
