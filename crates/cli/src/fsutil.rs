@@ -91,7 +91,6 @@ pub fn write_atomic(
 
 /// An output folder filled through a hidden staging folder: files appear in the destination only
 /// when [`OutputDir::commit`] runs, so a failure midway leaves the destination as it was.
-#[allow(dead_code)] // used by the fabrication commands
 pub struct OutputDir {
     dest: PathBuf,
     staging: PathBuf,
@@ -99,7 +98,6 @@ pub struct OutputDir {
     committed: bool,
 }
 
-#[allow(dead_code)]
 impl OutputDir {
     pub fn create(dest: &Path) -> Result<OutputDir> {
         check_output_dir(dest)?;
