@@ -567,6 +567,12 @@ fn inner_searches_that_cannot_choose_c_are_refused_with_what_works() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+    // And the table says so (it said "C from [10.0] by 0-fold inner search").
+    let table = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        table.contains("C 10 in every fold (no inner search)"),
+        "{table}"
+    );
 }
 
 /// Regression: `--mm-per-pixel` without `--scale physical` was taken and ignored without a word

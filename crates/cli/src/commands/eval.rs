@@ -333,7 +333,7 @@ fn run_cv(rankings: &Path, folds: usize, args: &Args, ui: &Ui) -> Result<()> {
         }
     }
     let mut markdown = format!(
-        "Cross-validation of {} ({} `{}` comparisons, {} of them inequalities, {}), {folds} folds; C from {:?} by {}-fold inner search\n\n",
+        "Cross-validation of {} ({} `{}` comparisons, {} of them inequalities, {}), {folds} folds; {}\n\n",
         loaded.name,
         pairs.len(),
         loaded.resolved.modality,
@@ -342,8 +342,10 @@ fn run_cv(rankings: &Path, folds: usize, args: &Args, ui: &Ui) -> Result<()> {
             .filter(|p| p.relation == rankings::Relation::More)
             .count(),
         counted(loaded.meshes.len(), "mesh"),
-        args.c_grid,
-        args.inner_folds
+        match args.c_grid.as_slice() {
+            [c] => format!("C {c} in every fold (no inner search)"),
+            grid => format!("C from {grid:?} by {}-fold inner search", args.inner_folds),
+        }
     );
     if let Some(r) = train_options.blend.and_then(|b| b.radius)
         && deep.is_some()
