@@ -146,3 +146,48 @@ fn a_unit_given_says_the_size_it_makes() {
     assert!((mm(&inches) / mm(&cm) - 2.54).abs() < 1e-3, "{inches} {cm}");
     assert_eq!(run("mm"), "");
 }
+
+/// Regression: `repair --weld-tolerance 1e30` merged every vertex into one and wrote an empty OBJ
+/// with exit code 0 ("0 vertices, 0 faces, watertight: yes"); NaN and infinity were taken (and
+/// welded nothing). Now the empty result is refused, a weld that collapses real faces is said,
+/// and a tolerance that is not a distance is refused.
+#[test]
+fn a_weld_tolerance_that_collapses_the_mesh_is_refused_or_said() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out.obj");
+    let repair = |tolerance: &str| {
+        tactile()
+            .args(["repair", "--units", "mm", "--weld-tolerance", tolerance])
+            .arg(corpus("cube.obj"))
+            .arg(&out)
+            .output()
+            .unwrap()
+    };
+    for bad in ["nan", "inf", "1e30"] {
+        let r = repair(bad);
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "{bad}: {err}");
+        assert!(err.contains("--weld-tolerance"), "{bad}: {err}");
+        assert!(!out.exists(), "{bad}: nothing written");
+    }
+    assert!(String::from_utf8_lossy(&repair("1e30").stderr).contains("nothing would be left"));
+    // The bundled screwdriver's median edge is about 2.5 mm: welding within 2 mm collapses most
+    // of its faces, and says so.
+    let screwdriver = corpus("../../examples/screwdriver.obj");
+    let r = tactile()
+        .args(["repair", "--units", "mm", "--weld-tolerance", "2"])
+        .arg(&screwdriver)
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(r.status.success(), "{err}");
+    assert!(
+        err.contains("collapsed") && err.contains("give a smaller --weld-tolerance"),
+        "{err}"
+    );
+    // The default collapses nothing and says nothing of it.
+    let r = repair("0.001");
+    assert!(r.status.success());
+    assert!(!String::from_utf8_lossy(&r.stderr).contains("tolerance is for merging"));
+}

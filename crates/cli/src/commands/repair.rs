@@ -1,5 +1,6 @@
 //! `tactile repair IN OUT`
 
+use crate::errors::bad_input;
 use crate::fsutil::write_atomic;
 use crate::input::{UnitsArg, load_mesh, output_format};
 use crate::ui::Ui;
@@ -25,12 +26,39 @@ pub struct Args {
 pub fn run(args: Args, ui: &Ui) -> Result<()> {
     let format = output_format(&args.output)?;
     crate::fsutil::check_output_file(&args.output)?;
+    let tolerance = args.weld_tolerance;
+    if !(tolerance >= 0.0 && tolerance.is_finite()) {
+        return Err(bad_input(format!(
+            "--weld-tolerance {tolerance}: give a distance in mm, 0 or more (default 0.001)"
+        )));
+    }
     let input = load_mesh(&args.input, args.units.units, ui)?;
     let options = RepairOptions {
-        weld_tolerance_mm: args.weld_tolerance,
+        weld_tolerance_mm: tolerance,
         ..RepairOptions::default()
     };
     let (repaired, report) = repair_mesh(&input.mesh, &options);
+    // Welding is for duplicate vertices: a tolerance near the edge lengths merges real ones.
+    let faces = input.mesh.faces.len();
+    if report.dropped_collapsed_faces * 100 > faces {
+        let edge = median_edge_mm(&input.mesh);
+        let what = format!(
+            "welding within {} mm collapsed {} of the {faces} faces of {} (its median edge is {edge:.3} mm): the tolerance is for merging duplicate vertices, far below the edges; give a smaller --weld-tolerance",
+            if (1e-4..1e6).contains(&tolerance) {
+                format!("{tolerance}")
+            } else {
+                format!("{tolerance:e}")
+            },
+            report.dropped_collapsed_faces,
+            input.path.display(),
+        );
+        if repaired.faces.is_empty() {
+            return Err(bad_input(format!(
+                "{what} (nothing would be left to write)"
+            )));
+        }
+        ui.note(what);
+    }
     let after = check_mesh(&repaired, &CheckOptions::default());
     write_atomic(&args.output, |w| {
         meshio::write(w, format, &repaired, &Default::default())
@@ -60,4 +88,19 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
         format.name()
     ));
     Ok(())
+}
+
+/// The median edge length of `mesh`, mm (each face's three edges; 0 for no faces).
+fn median_edge_mm(mesh: &mesh::Mesh) -> f32 {
+    let p = &mesh.positions;
+    let mut lengths: Vec<f32> = mesh
+        .faces
+        .iter()
+        .flat_map(|f| (0..3).map(move |k| p[f[k] as usize].distance(p[f[(k + 1) % 3] as usize])))
+        .collect();
+    if lengths.is_empty() {
+        return 0.0;
+    }
+    let mid = lengths.len() / 2;
+    *lengths.select_nth_unstable_by(mid, f32::total_cmp).1
 }
