@@ -82,6 +82,15 @@ pub enum IngestError {
     NoQualification,
     #[error("the results hold no HIT assignments, only the qualification")]
     NoHits,
+    #[error(
+        "--{flag} {need}: the HITs were made with {of} {what}, so no one could pass; give at most {of}"
+    )]
+    Threshold {
+        flag: &'static str,
+        need: usize,
+        of: usize,
+        what: &'static str,
+    },
 }
 
 /// One kept answer: `a` is the more salient vertex of a `more` relation.
@@ -292,6 +301,23 @@ pub fn ingest(
     let min_c = o
         .min_controls_right
         .unwrap_or(m.settings.min_controls_right);
+    // A threshold above what was made rejects every worker or HIT: refused, not applied.
+    if min_q > m.settings.qualification_items {
+        return Err(IngestError::Threshold {
+            flag: "min-qualification",
+            need: min_q,
+            of: m.settings.qualification_items,
+            what: "qualification items",
+        });
+    }
+    if min_c > m.settings.controls {
+        return Err(IngestError::Threshold {
+            flag: "min-controls",
+            need: min_c,
+            of: m.settings.controls,
+            what: "controls per HIT",
+        });
+    }
     let all = read_assignments(m, files)?;
 
     // 1. Qualification.

@@ -290,6 +290,27 @@ fn thresholds_are_settings() {
     let (_, d) = hits::ingest(&c.manifest, &f, &IngestOptions::default()).unwrap();
     assert_eq!(l.rejected, 0);
     assert!(s.rejected >= d.rejected && d.rejected > 0);
+    // Regression: a threshold above what the HITs hold (`--min-controls 100` on 4 controls) was
+    // applied, rejecting every HIT; it is refused with the most that could pass.
+    for (options, needle) in [
+        (
+            IngestOptions {
+                min_controls_right: Some(5),
+                ..Default::default()
+            },
+            "--min-controls 5: the HITs were made with 4 controls per HIT",
+        ),
+        (
+            IngestOptions {
+                min_qualification_right: Some(6),
+                ..Default::default()
+            },
+            "--min-qualification 6: the HITs were made with 5 qualification items",
+        ),
+    ] {
+        let e = hits::ingest(&c.manifest, &f, &options).unwrap_err();
+        assert!(e.to_string().contains(needle), "{e}");
+    }
 }
 
 #[test]
