@@ -55,7 +55,13 @@ pub enum NdcgError {
     Version(u32),
     #[error("ranking {index}: {message}")]
     Ranking { index: usize, message: String },
+    #[error("no rankings in the file (`rankings` is empty)")]
+    Empty,
 }
+
+/// The most points one ranking may hold (the paper's users ranked ten; beyond about a thousand
+/// the gains 2^rank leave f64).
+pub const MAX_POINTS: usize = 1000;
 
 impl NdcgFile {
     /// Parses and checks the file's shape (vertices are checked against meshes by the caller).
@@ -67,13 +73,36 @@ impl NdcgFile {
         if f.version != 1 {
             return Err(NdcgError::Version(f.version));
         }
+        if f.rankings.is_empty() {
+            return Err(NdcgError::Empty);
+        }
         for (index, r) in f.rankings.iter().enumerate() {
             let err = |message: String| NdcgError::Ranking { index, message };
-            if r.points.len() < 2 {
-                return Err(err(format!("{} points: rank at least two", r.points.len())));
+            let n = r.points.len();
+            if n < 2 {
+                return Err(err(format!("{n} points: rank at least two")));
+            }
+            if n > MAX_POINTS {
+                return Err(err(format!(
+                    "{n} points: rank at most {MAX_POINTS} (the paper's users ranked ten)"
+                )));
             }
             if r.points.iter().any(|p| p.rank == 0) {
                 return Err(err("ranks start at 1 (the most salient)".into()));
+            }
+            // Ranks are places among the points (ties share one), so none is past their count;
+            // a larger one would also overflow the gain 2^(max rank + 1 - rank).
+            if let Some(p) = r.points.iter().find(|p| p.rank as usize > n) {
+                return Err(err(format!(
+                    "vertex {} has rank {} among {n} points: ranks are places, 1 to {n}",
+                    p.vertex, p.rank
+                )));
+            }
+            if r.points.iter().all(|p| p.rank == r.points[0].rank) {
+                return Err(err(format!(
+                    "every point has rank {}: there is no order to score a model against",
+                    r.points[0].rank
+                )));
             }
             let mut v: Vec<u32> = r.points.iter().map(|p| p.vertex).collect();
             v.sort_unstable();
@@ -166,5 +195,34 @@ mod tests {
         ));
         assert!(NdcgFile::parse(&ok.replace("\"vertex\":2", "\"vertex\":1")).is_err());
         assert!(NdcgFile::parse(&ok.replace("\"rank\":2", "\"rank\":0")).is_err());
+    }
+
+    /// Regression: an empty `rankings` list scored a mean NDCG of "-0.000", a rank of 3000 among
+    /// two points overflowed the gain 2^rank and scored NaN, and points all of one rank scored
+    /// 1.000 for any model. Each is refused, saying why.
+    #[test]
+    fn files_with_nothing_to_score_are_refused() {
+        let ok = r#"{"format":"tactile-ndcg","version":1,"modality":"grasp","rankings":[{"mesh":"m.obj","sha256":"x","points":[{"vertex":1,"rank":1},{"vertex":2,"rank":2}]}]}"#;
+        let refused = |text: String, needle: &str| {
+            let e = NdcgFile::parse(&text).unwrap_err().to_string();
+            assert!(e.contains(needle), "{needle}: {e}");
+        };
+        let empty = r#"{"format":"tactile-ndcg","version":1,"modality":"grasp","rankings":[]}"#;
+        refused(empty.into(), "no rankings");
+        refused(
+            ok.replace("\"rank\":2", "\"rank\":3000"),
+            "rank 3000 among 2 points",
+        );
+        refused(
+            ok.replace("\"rank\":2", "\"rank\":1"),
+            "every point has rank 1",
+        );
+        // Ties are allowed while some order remains, and the score stays finite.
+        let tied = ok.replace(
+            r#"{"vertex":2,"rank":2}"#,
+            r#"{"vertex":2,"rank":2},{"vertex":3,"rank":2}"#,
+        );
+        assert!(NdcgFile::parse(&tied).is_ok());
+        assert!(ndcg(&[1, 2, 2], &[0.1, 0.9, 0.5]).is_finite());
     }
 }

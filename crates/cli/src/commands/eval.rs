@@ -505,6 +505,13 @@ fn run_ndcg(path: &PathBuf, model_arg: &str, args: &Args, ui: &Ui) -> Result<()>
         .map_err(|e| bad_input(format!("{name}: cannot read: {e}")))?;
     let file = eval::ndcg::NdcgFile::parse(&text).map_err(|e| bad_input(format!("{name}: {e}")))?;
     let (model, model_path) = load_model(model_arg)?;
+    if model.modality() != file.modality {
+        ui.note(format!(
+            "note: the model is a `{}` model but the rankings are `{}`",
+            model.modality(),
+            file.modality
+        ));
+    }
     let base = path.parent().map(|p| p.to_path_buf()).unwrap_or_default();
     let quiet = Ui::new(true);
     let mut cache: BTreeMap<String, (String, Vec<f32>)> = BTreeMap::new();
