@@ -160,7 +160,7 @@ pub fn cross_validate(
                 options.c_grid.len()
             ));
         }
-        let smallest = outer.iter().map(|o| o.train.len()).min().unwrap_or(0);
+        let smallest = most_inner_folds(pairs, families.len(), options);
         if options.inner_folds > smallest {
             return Err(format!(
                 "{} inner folds leave folds empty: the smallest training set holds {smallest} comparisons",

@@ -161,6 +161,22 @@ pub fn weld(mesh: &Mesh, tolerance: f32) -> (Mesh, WeldMap) {
     (map.apply(mesh), map)
 }
 
+/// The median length of the mesh's face sides (each face's three), mm; `None` without faces. The
+/// scale a weld tolerance should stay far below: one near it merges real vertices, not duplicates.
+pub fn median_edge_length(mesh: &Mesh) -> Option<f32> {
+    let p = &mesh.positions;
+    let mut lengths: Vec<f32> = mesh
+        .faces
+        .iter()
+        .flat_map(|f| (0..3).map(move |k| p[f[k] as usize].distance(p[f[(k + 1) % 3] as usize])))
+        .collect();
+    if lengths.is_empty() {
+        return None;
+    }
+    let mid = lengths.len() / 2;
+    Some(*lengths.select_nth_unstable_by(mid, f32::total_cmp).1)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -197,5 +213,21 @@ mod tests {
         // 0.0999 and 0.1001 fall in different 0.01-wide cells but are 0.0002 apart.
         let p = vec![Vec3::splat(0.0999), Vec3::splat(0.1001)];
         assert_eq!(weld_map(&p, 0.01).new_to_old.len(), 1);
+    }
+
+    #[test]
+    fn median_edge_length_of_a_triangle_and_of_nothing() {
+        let m = Mesh::new(
+            vec![
+                Vec3::ZERO,
+                Vec3::new(3.0, 0.0, 0.0),
+                Vec3::new(0.0, 4.0, 0.0),
+            ],
+            vec![[0, 1, 2]],
+            None,
+        )
+        .unwrap();
+        assert_eq!(median_edge_length(&m), Some(4.0));
+        assert_eq!(median_edge_length(&Mesh::default()), None);
     }
 }

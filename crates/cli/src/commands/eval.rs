@@ -257,6 +257,14 @@ fn run_cv(rankings: &Path, folds: usize, args: &Args, ui: &Ui) -> Result<()> {
             "--c-grid: give numbers from {MIN_C:e} to {MAX_C:e}, for example 0.01,0.1,1,10,100,1000,10000"
         )));
     }
+    // The cross-validation of each split, as every check below and the run itself see it.
+    let cv_options = |split: Split| CvOptions {
+        folds,
+        inner_folds: args.inner_folds,
+        c_grid: args.c_grid.clone(),
+        split,
+        seed: args.fold_seed,
+    };
     // The inner search that chooses C needs folds it can fill, too.
     if args.c_grid.len() > 1 {
         if args.inner_folds < 2 {
@@ -269,15 +277,8 @@ fn run_cv(rankings: &Path, folds: usize, args: &Args, ui: &Ui) -> Result<()> {
         let (most, split) = splits
             .iter()
             .map(|&split| {
-                let options = CvOptions {
-                    folds,
-                    inner_folds: args.inner_folds,
-                    c_grid: args.c_grid.clone(),
-                    split,
-                    seed: args.fold_seed,
-                };
                 (
-                    eval::cv::most_inner_folds(pairs, fam.len(), &options),
+                    eval::cv::most_inner_folds(pairs, fam.len(), &cv_options(split)),
                     split,
                 )
             })
@@ -391,14 +392,7 @@ fn run_cv(rankings: &Path, folds: usize, args: &Args, ui: &Ui) -> Result<()> {
     let done: Vec<Result<CvResult, String>> = jobs
         .par_iter()
         .map(|&(split, ranker, search)| {
-            let options = CvOptions {
-                folds,
-                inner_folds: args.inner_folds,
-                c_grid: args.c_grid.clone(),
-                split,
-                seed: args.fold_seed,
-            };
-            cross_validate(ranker, search, pairs, &fam, &options, &shared)
+            cross_validate(ranker, search, pairs, &fam, &cv_options(split), &shared)
         })
         .collect();
     progress::Progress::finish(&bar);

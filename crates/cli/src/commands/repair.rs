@@ -41,14 +41,10 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
     // Welding is for duplicate vertices: a tolerance near the edge lengths merges real ones.
     let faces = input.mesh.faces.len();
     if report.dropped_collapsed_faces * 100 > faces {
-        let edge = median_edge_mm(&input.mesh);
+        let edge = mesh::weld::median_edge_length(&input.mesh).unwrap_or(0.0);
+        // Debug form: the shortest that reads back, in exponent form when far from 1 (1e30).
         let what = format!(
-            "welding within {} mm collapsed {} of the {faces} faces of {} (its median edge is {edge:.3} mm): the tolerance is for merging duplicate vertices, far below the edges; give a smaller --weld-tolerance",
-            if (1e-4..1e6).contains(&tolerance) {
-                format!("{tolerance}")
-            } else {
-                format!("{tolerance:e}")
-            },
+            "welding within {tolerance:?} mm collapsed {} of the {faces} faces of {} (its median edge is {edge:.3} mm): the tolerance is for merging duplicate vertices, far below the edges; give a smaller --weld-tolerance",
             report.dropped_collapsed_faces,
             input.path.display(),
         );
@@ -88,19 +84,4 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
         format.name()
     ));
     Ok(())
-}
-
-/// The median edge length of `mesh`, mm (each face's three edges; 0 for no faces).
-fn median_edge_mm(mesh: &mesh::Mesh) -> f32 {
-    let p = &mesh.positions;
-    let mut lengths: Vec<f32> = mesh
-        .faces
-        .iter()
-        .flat_map(|f| (0..3).map(move |k| p[f[k] as usize].distance(p[f[(k + 1) % 3] as usize])))
-        .collect();
-    if lengths.is_empty() {
-        return 0.0;
-    }
-    let mid = lengths.len() / 2;
-    *lengths.select_nth_unstable_by(mid, f32::total_cmp).1
 }
