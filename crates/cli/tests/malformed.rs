@@ -403,52 +403,30 @@ fn outputs_that_cannot_be_written_are_refused_before_the_work() {
     assert!(made.status.success());
     std::fs::write(d("afile"), b"x").unwrap();
     std::fs::create_dir(d("folder.png")).unwrap();
+    // A command on the mug with the grasp model, in millimetres.
+    let on_mesh = |command: &str| -> Vec<String> {
+        [command, &mesh, "--model", "grasp", "--units", "mm"]
+            .map(String::from)
+            .to_vec()
+    };
     let cases: Vec<(Vec<String>, String, &str)> = vec![
         (
-            vec![
-                "papercraft".into(),
-                mesh.clone(),
-                "--model".into(),
-                "grasp".into(),
-                "--units".into(),
-                "mm".into(),
-            ],
+            on_mesh("papercraft"),
             d("afile"),
             "a file of that name exists",
         ),
         (
-            vec![
-                "views".into(),
-                mesh.clone(),
-                "--model".into(),
-                "grasp".into(),
-                "--units".into(),
-                "mm".into(),
-            ],
+            on_mesh("views"),
             d("afile/views"),
             "is a file, not a folder",
         ),
         (
-            vec![
-                "render".into(),
-                mesh.clone(),
-                "--model".into(),
-                "grasp".into(),
-                "--units".into(),
-                "mm".into(),
-            ],
+            on_mesh("render"),
             d("folder.png"),
             "a folder of that name exists",
         ),
         (
-            vec![
-                "render".into(),
-                mesh.clone(),
-                "--model".into(),
-                "grasp".into(),
-                "--units".into(),
-                "mm".into(),
-            ],
+            on_mesh("render"),
             d("afile/x.png"),
             "is a file, not a folder",
         ),

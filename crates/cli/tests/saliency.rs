@@ -80,6 +80,18 @@ fn train(rankings: &Path, model: &Path, seed: u64) -> Output {
     )
 }
 
+/// A model trained on [`dataset`] in a fresh folder: (folder, model, a mesh of the data, an
+/// output CSV path that does not exist yet).
+fn trained_box() -> (tempfile::TempDir, PathBuf, PathBuf, PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let rankings = dataset(dir.path(), 30);
+    let model = dir.path().join("m.model.json");
+    ok(&train(&rankings, &model, 1));
+    let mesh = dir.path().join("meshes/box_0.obj");
+    let out = dir.path().join("out.csv");
+    (dir, model, mesh, out)
+}
+
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
@@ -394,12 +406,7 @@ fn bad_rankings_exit_2_naming_the_line() {
 
 #[test]
 fn bad_models_and_meshes_exit_2() {
-    let dir = tempfile::tempdir().unwrap();
-    let rankings = dataset(dir.path(), 30);
-    let model = dir.path().join("m.model.json");
-    ok(&train(&rankings, &model, 1));
-    let mesh = dir.path().join("meshes/box_0.obj");
-    let out = dir.path().join("out.csv");
+    let (dir, model, mesh, out) = trained_box();
     let text = std::fs::read_to_string(&model).unwrap();
 
     let v2 = dir.path().join("v2.model.json");
@@ -508,12 +515,7 @@ fn bad_models_and_meshes_exit_2() {
 /// file's blend weight outside [0, 1] was taken (and clamped) without a word.
 #[test]
 fn blends_of_endless_passes_are_refused() {
-    let dir = tempfile::tempdir().unwrap();
-    let rankings = dataset(dir.path(), 30);
-    let model = dir.path().join("m.model.json");
-    ok(&train(&rankings, &model, 1));
-    let mesh = dir.path().join("meshes/box_0.obj");
-    let out = dir.path().join("out.csv");
+    let (dir, model, mesh, out) = trained_box();
     bad(
         &tactile(
             &[
