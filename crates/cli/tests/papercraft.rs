@@ -546,3 +546,50 @@ fn a_net_too_small_to_build_by_hand_says_so() {
     let handy = note("150");
     assert!(!handy.contains("too small to cut"), "{handy}");
 }
+
+/// `--rejoin-faces` sets how large an island may be to be taken apart and rejoined: 0 moves no
+/// branch, a larger bound moves branches of islands the default leaves alone, and with
+/// `--tabs both` (never rejoined) it is refused rather than ignored.
+#[test]
+fn rejoin_faces_bounds_the_islands_taken_apart() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = write(dir.path(), "ball.obj", &sphere_obj(16, 24, false));
+    let sal = height_saliency(&mesh);
+    let report = |extra: &[&str], name: &str| {
+        let out = dir.path().join(name);
+        let mut args = vec!["--faces", "600", "--clusters", "1"];
+        args.extend_from_slice(extra);
+        let r = papercraft(&mesh, &sal, &out, &args);
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        let json: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(out.join("report.json")).unwrap()).unwrap();
+        let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+        (json["papercraft"].clone(), html)
+    };
+    let moved = |p: &serde_json::Value| p["merges"]["branches_moved"].as_u64().unwrap();
+    let (none, none_html) = report(&["--rejoin-faces", "0"], "none");
+    let (default, default_html) = report(&[], "default");
+    let (all, all_html) = report(&["--rejoin-faces", "600"], "all");
+    assert_eq!(moved(&none), 0, "{none}");
+    assert!(moved(&default) > 0, "{default}");
+    assert!(none_html.contains("whole islands only"));
+    assert!(default_html.contains("islands of up to 100 faces"));
+    assert!(all_html.contains("islands of up to 600 faces"));
+    // The default leaves this ball's larger islands whole; at 600 their branches move too (the
+    // flag is used, not just reported).
+    assert!(moved(&all) > moved(&default), "{default}\n{all}");
+    let out = dir.path().join("both");
+    let r = papercraft(
+        &mesh,
+        &sal,
+        &out,
+        &["--tabs", "both", "--rejoin-faces", "200"],
+    );
+    assert_eq!(r.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(
+        err.contains("--rejoin-faces") && err.contains("--tabs both"),
+        "{err}"
+    );
+    assert!(!out.exists(), "no output after a refusal");
+}

@@ -19,8 +19,8 @@ use report::{Block, Cell, Part, Section, SuggestionOptions, Table};
 use simplify::{Simplified, SimplifyError, SimplifyOptions, Target, simplify_mesh};
 use std::path::PathBuf;
 use unfold::{
-    PageSpec, Papercraft, PapercraftOptions, PieceKind, Scale, StockSet, TabMode, TabOptions,
-    papercraft,
+    PageSpec, Papercraft, PapercraftOptions, PieceKind, Scale, SearchOptions, StockSet, TabMode,
+    TabOptions, papercraft,
 };
 
 /// Page sizes: a4, a3, letter, or WIDTHxHEIGHT in mm.
@@ -105,6 +105,15 @@ pub struct Args {
     /// flaps). Not with `--tabs none`.
     #[arg(long, value_name = "MM")]
     pub min_tab_mm: Option<f64>,
+    /// Islands of at most this many faces are taken apart, branch by branch, and rejoined onto
+    /// their neighbours [default: 100]. More usually gives fewer islands, for more time: 200 took
+    /// the 17 shared test meshes (100 mm tall, one stock, 300 and 1,000 faces) from 328 to 271
+    /// islands in all (none got more), at up to 1.5 times the time, though not every mesh gains
+    /// (a generated ball at 600 faces went from 5 to 7: larger islands that then fit no page).
+    /// 0 rejoins only whole islands. Not with `--tabs both`, whose nets
+    /// are not rejoined.
+    #[arg(long, value_name = "N")]
+    pub rejoin_faces: Option<usize>,
     /// Leave holes in open meshes open (their edges become free cut edges) instead of capping them.
     #[arg(long)]
     pub keep_holes: bool,
@@ -132,6 +141,11 @@ impl Args {
     fn min_tab(&self) -> f64 {
         self.min_tab_mm
             .unwrap_or(TabOptions::default().min_height_mm)
+    }
+    /// `--rejoin-faces`, or the search's default.
+    fn rejoin_faces(&self) -> usize {
+        self.rejoin_faces
+            .unwrap_or(SearchOptions::default().dissolve_faces)
     }
 }
 
@@ -178,6 +192,11 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
                 )));
             }
         }
+    }
+    if matches!(args.tabs, TabsArg::Both) && args.rejoin_faces.is_some() {
+        return Err(bad_input(
+            "--rejoin-faces with --tabs both: nets with tabs on both sides of every cut are not rejoined (each join would move two tabs); leave --rejoin-faces out, or use --tabs one or --tabs none",
+        ));
     }
     let tab_height_mm = args.tab_height();
     let min_tab_mm = args.min_tab();
@@ -292,6 +311,10 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
             ..TabOptions::default()
         },
         title: title.clone(),
+        search: SearchOptions {
+            dissolve_faces: args.rejoin_faces(),
+            ..SearchOptions::default()
+        },
         ..PapercraftOptions::default()
     };
     let bar = ui.progress();
@@ -766,6 +789,14 @@ fn html_report(
                     TabsArg::Both => format!("on both sides of each cut edge, {sizes}"),
                     TabsArg::None => "none".into(),
                 }
+            },
+        ),
+        (
+            "rejoining".into(),
+            match (args.tabs, args.rejoin_faces()) {
+                (TabsArg::Both, _) => "none (tabs on both sides)".into(),
+                (_, 0) => "whole islands only".into(),
+                (_, n) => format!("islands of up to {n} faces, branch by branch"),
             },
         ),
         (
