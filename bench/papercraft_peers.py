@@ -5,7 +5,10 @@ For each mesh and face count: tactile simplifies the mesh, the simplified mesh i
 on its longest side, and both tools unfold that same OBJ at real size on A4 with 10 mm margins and
 5 mm tabs, on one paper stock (Blender has no saliency; tactile gets `--clusters 1`).
 
-Times, both best of several runs:
+Times, each the best of --rounds rounds (default 3) that alternate one tactile timing (itself the
+best of --reps runs) and one Blender export, so both tools are timed in the same state of the
+machine, whose speed drifts by tens of percent within an hour here (before, Blender ran once per
+mesh after all of tactile's runs):
 - tactile s: the net and its SVG pages in memory, in process (`cargo bench -p papersvg --bench
   peers`), the same work as Blender's export operator; mesh reading left out on both sides;
 - tactile command s: the whole `tactile papercraft` command, for reference: process start-up,
@@ -16,7 +19,8 @@ found by one check for both tools (this file's polygon clipping: pieces on the s
 intersection is larger than 1e-4 mm²; Blender's tabs are checked as drawn, tactile's likewise).
 
 Usage: bench/papercraft_peers.py [--tactile target/release/tactile] [--meshes DIR]
-       [--faces 1000,5000] [--out bench/results] [--reuse-blender OLD.json] [mesh names ...]
+       [--faces 1000,5000] [--out bench/results] [--reps 10] [--rounds 3]
+       [--reuse-blender OLD.json] [mesh names ...]
 (--reuse-blender takes Blender's columns from an earlier results file for the same mesh and
 face count instead of running Blender again.)
 """
@@ -111,7 +115,9 @@ def main():
                     help="longest side of the model on paper (Blender's page limit counts the whole page, "
                          "not the printable area, so islands near page size make it fail)")
     ap.add_argument("--cargo", default="cargo")
-    ap.add_argument("--reps", type=int, default=10, help="runs per timing (the best is kept)")
+    ap.add_argument("--reps", type=int, default=10, help="tactile runs per round (the best is kept)")
+    ap.add_argument("--rounds", type=int, default=3,
+                    help="rounds of one tactile timing and one Blender export, alternated (the best of each is kept)")
     ap.add_argument("--reuse-blender", default=None,
                     help="take Blender's columns from this earlier papercraft-peers.json")
     ap.add_argument("names", nargs="*", default=DEFAULT_MESHES)
@@ -156,31 +162,42 @@ def main():
                 best = dt if best is None else min(best, dt)
             rep = json.load(open(os.path.join(d + "-t", "report.json")))["papercraft"]
             net = json.load(open(os.path.join(d + "-t", "net.json")))
-            b = subprocess.run([a.cargo, "bench", "-q", "--locked", "-p", "papersvg", "--bench", "peers", "--",
-                                "--reps", str(a.reps), obj], capture_output=True, text=True, check=True)
-            inproc = json.loads(b.stdout.strip().splitlines()[-1])
-            if (inproc["islands"], inproc["pages"]) != (rep["islands"], rep["pages"]):
-                sys.exit(f"{name} at {n}: the bench made {inproc['islands']} islands on {inproc['pages']} pages, "
-                         f"the command {rep['islands']} on {rep['pages']}: not the same net")
-            row = {"mesh": name, "faces": faces, "tactile_s": inproc["seconds"], "tactile_command_s": best,
+            row = {"mesh": name, "faces": faces, "tactile_command_s": best,
                    "tactile_islands": rep["islands"], "tactile_pages": rep["pages"], "tactile_overlaps": overlaps(net)}
-            if (name, faces) in reused:
-                row.update(reused[(name, faces)])
-                row["speedup"] = row["blender_s"] / row["tactile_s"]
-            elif blender:
+            run_blender = blender and (name, faces) not in reused
+            # Rounds of one in-process tactile timing (best of --reps) and one Blender export, so
+            # both tools see the same state of the machine (its speed drifts by tens of percent
+            # within an hour here); each keeps its best round.
+            for _ in range(a.rounds):
+                b = subprocess.run([a.cargo, "bench", "-q", "--locked", "-p", "papersvg", "--bench", "peers", "--",
+                                    "--reps", str(a.reps), obj], capture_output=True, text=True, check=True)
+                inproc = json.loads(b.stdout.strip().splitlines()[-1])
+                if (inproc["islands"], inproc["pages"]) != (rep["islands"], rep["pages"]):
+                    sys.exit(f"{name} at {n}: the bench made {inproc['islands']} islands on {inproc['pages']} pages, "
+                             f"the command {rep['islands']} on {rep['pages']}: not the same net")
+                row["tactile_s"] = min(row.get("tactile_s", inproc["seconds"]), inproc["seconds"])
+                if not run_blender:
+                    continue
                 stats = d + "-blender.json"
+                if os.path.exists(stats):
+                    os.remove(stats)
                 b = subprocess.run([blender, "-b", "--factory-startup", "--python",
                                     "bench/blender_paper_model.py", "--", obj, d + "-blender.svg", stats],
                                    capture_output=True, text=True)
                 if os.path.exists(stats):
                     s = json.load(open(stats))
-                    row.update({"blender_s": s["seconds"], "blender_islands": s["islands"],
-                                "blender_pages": s["pages"], "blender_overlaps": overlaps(s["pieces"])})
-                    row["speedup"] = s["seconds"] / row["tactile_s"]
+                    if "blender_s" not in row or s["seconds"] < row["blender_s"]:
+                        row.update({"blender_s": s["seconds"], "blender_islands": s["islands"],
+                                    "blender_pages": s["pages"], "blender_overlaps": overlaps(s["pieces"])})
                 else:
                     err = [l for l in (b.stdout + b.stderr).splitlines() if "Error" in l]
                     row["blender_error"] = err[-1] if err else "exit %d" % b.returncode
-            else:
+                    break
+            if (name, faces) in reused:
+                row.update(reused[(name, faces)])
+            if "blender_s" in row:
+                row["speedup"] = row["blender_s"] / row["tactile_s"]
+            if not blender and not reused:
                 print("note: blender not installed: peer columns left empty")
             rows.append(row)
             print(json.dumps(row), flush=True)
