@@ -110,8 +110,7 @@ pub struct Args {
     /// the 17 shared test meshes (100 mm tall, one stock, 300 and 1,000 faces) from 328 to 271
     /// islands in all (none got more), at up to 1.5 times the time, though not every mesh gains
     /// (a generated ball at 600 faces went from 5 to 7: larger islands that then fit no page).
-    /// 0 rejoins only whole islands. Not with `--tabs both`, whose nets
-    /// are not rejoined.
+    /// 0 rejoins only whole islands. Not with `--tabs both`, whose nets are not rejoined.
     #[arg(long, value_name = "N")]
     pub rejoin_faces: Option<usize>,
     /// Leave holes in open meshes open (their edges become free cut edges) instead of capping them.
@@ -195,7 +194,7 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
     }
     if matches!(args.tabs, TabsArg::Both) && args.rejoin_faces.is_some() {
         return Err(bad_input(
-            "--rejoin-faces with --tabs both: nets with tabs on both sides of every cut are not rejoined (each join would move two tabs); leave --rejoin-faces out, or use --tabs one or --tabs none",
+            "--rejoin-faces with --tabs both: nets with tabs on both sides of every cut are not rejoined; leave --rejoin-faces out, or use --tabs one or --tabs none",
         ));
     }
     let tab_height_mm = args.tab_height();
