@@ -21,11 +21,19 @@ fn ok(out: &Output) -> String {
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
-/// A small simulated data set, made once per test run.
+/// A small simulated data set, made once per test process (the tests' outputs go beside it).
+///
+/// It lives under Cargo's target directory, not the system's temporary one: a static is never
+/// dropped, so nothing removes it when the process ends, and each test run (one process per test
+/// under nextest) used to leave about 9 MB in /tmp. Sets left by processes that ended more than
+/// an hour ago are removed here instead.
 fn data() -> &'static Path {
     static DIR: OnceLock<PathBuf> = OnceLock::new();
     DIR.get_or_init(|| {
-        let dir = std::env::temp_dir().join(format!("tactile-eval-test-{}", std::process::id()));
+        let base = Path::new(env!("CARGO_TARGET_TMPDIR")).join("eval-data");
+        remove_stale(&base, std::time::Duration::from_secs(3600));
+        std::fs::create_dir_all(&base).unwrap();
+        let dir = base.join(std::process::id().to_string());
         let d = dir.display().to_string();
         ok(&tactile(&[
             "crowd",
@@ -48,6 +56,25 @@ fn data() -> &'static Path {
         ]));
         dir
     })
+}
+
+/// Removes the entries of `base` last modified longer ago than `age` (best effort: another test
+/// process may be removing the same ones).
+fn remove_stale(base: &Path, age: std::time::Duration) {
+    let Ok(entries) = std::fs::read_dir(base) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let old = e
+            .metadata()
+            .and_then(|m| m.modified())
+            .ok()
+            .and_then(|t| t.elapsed().ok())
+            .is_some_and(|d| d > age);
+        if old {
+            let _ = std::fs::remove_dir_all(e.path());
+        }
+    }
 }
 
 /// Fast deep-training settings for tests.
