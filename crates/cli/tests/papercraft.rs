@@ -593,3 +593,39 @@ fn rejoin_faces_bounds_the_islands_taken_apart() {
     );
     assert!(!out.exists(), "no output after a refusal");
 }
+
+/// Regression: the simplification's deviation was given only in the mesh's own millimetres, so
+/// a model drawn at another size (`--scale`, `--height-mm`, a mesh read in metres) showed a
+/// figure that was not what a builder finds on the paper. report.html now gives both, the one on
+/// paper at the net's scale.
+#[test]
+fn the_deviation_is_also_given_on_paper_at_the_nets_scale() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = write(dir.path(), "ball.obj", &sphere_obj(12, 16, false));
+    let sal = height_saliency(&mesh);
+    let out = dir.path().join("net");
+    let r = papercraft(&mesh, &sal, &out, &["--faces", "60", "--scale", "0.5"]);
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(r.status.success(), "{err}");
+    assert!(err.contains("deviation on the mesh as read: max"), "{err}");
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    let number_after = |key: &str| -> f64 {
+        let at = html
+            .find(key)
+            .unwrap_or_else(|| panic!("{key} not in report.html"))
+            + key.len();
+        let s: String = html[at..]
+            .chars()
+            .take_while(|c| c.is_ascii_digit() || *c == '.')
+            .collect();
+        s.parse().unwrap()
+    };
+    let on_mesh = number_after("(deviation: max ");
+    let on_paper = number_after("on the mesh as read; max ");
+    assert!(on_mesh > 0.01, "{on_mesh}");
+    assert!(
+        (on_paper - 0.5 * on_mesh).abs() <= 0.001,
+        "{on_paper} against {on_mesh}"
+    );
+    assert!(html.contains("on paper at scale 0.5000"));
+}

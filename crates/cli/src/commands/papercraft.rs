@@ -256,7 +256,7 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
     // than "simplified 4 -> 8".
     if sr.output_faces < sr.repaired_faces + sr.holes.added_faces {
         ui.note(format!(
-            "simplified {} -> {} faces (deviation: max {:.3} mm, mean {:.3} mm)",
+            "simplified {} -> {} faces (deviation on the mesh as read: max {:.3} mm, mean {:.3} mm)",
             sr.input_faces,
             sr.output_faces,
             sr.deviation.map_or(0.0, |d| d.max_mm),
@@ -526,12 +526,17 @@ fn html_report(
                 ("mesh SHA-256".into(), input.sha256.clone()),
                 (
                     "simplified".into(),
+                    // The deviation is measured on the mesh as read; the paper model is that
+                    // times the scale, which is what a builder compares with the paper.
                     format!(
-                        "{} to {} faces (deviation: max {:.3} mm, mean {:.3} mm)",
+                        "{} to {} faces (deviation: max {:.3} mm, mean {:.3} mm on the mesh as read; max {:.3} mm, mean {:.3} mm on paper at scale {:.4})",
                         sr.input_faces,
                         sr.output_faces,
                         sr.deviation.map_or(0.0, |d| d.max_mm),
-                        sr.deviation.map_or(0.0, |d| d.mean_mm)
+                        sr.deviation.map_or(0.0, |d| d.mean_mm),
+                        sr.deviation.map_or(0.0, |d| d.max_mm) * r.scale,
+                        sr.deviation.map_or(0.0, |d| d.mean_mm) * r.scale,
+                        r.scale
                     ),
                 ),
                 (
