@@ -148,6 +148,12 @@ impl Args {
     }
 }
 
+/// The simplification's deviation from the mesh as read (max, mean), mm; 0 when none was
+/// measured.
+fn deviation_mm(sr: &simplify::SimplifyReport) -> (f64, f64) {
+    sr.deviation.map_or((0.0, 0.0), |d| (d.max_mm, d.mean_mm))
+}
+
 pub fn run(args: Args, ui: &Ui) -> Result<()> {
     crate::fsutil::check_output_dir(&args.out)?;
     let source = args.saliency.source()?;
@@ -255,12 +261,10 @@ pub fn run(args: Args, ui: &Ui) -> Result<()> {
     // Faces reach the decimation repaired and capped; when it removed none, say so rather
     // than "simplified 4 -> 8".
     if sr.output_faces < sr.repaired_faces + sr.holes.added_faces {
+        let (max, mean) = deviation_mm(sr);
         ui.note(format!(
-            "simplified {} -> {} faces (deviation on the mesh as read: max {:.3} mm, mean {:.3} mm)",
-            sr.input_faces,
-            sr.output_faces,
-            sr.deviation.map_or(0.0, |d| d.max_mm),
-            sr.deviation.map_or(0.0, |d| d.mean_mm)
+            "simplified {} -> {} faces (deviation on the mesh as read: max {max:.3} mm, mean {mean:.3} mm)",
+            sr.input_faces, sr.output_faces
         ));
     } else {
         ui.note(format!(
@@ -526,18 +530,19 @@ fn html_report(
                 ("mesh SHA-256".into(), input.sha256.clone()),
                 (
                     "simplified".into(),
-                    // The deviation is measured on the mesh as read; the paper model is that
-                    // times the scale, which is what a builder compares with the paper.
-                    format!(
-                        "{} to {} faces (deviation: max {:.3} mm, mean {:.3} mm on the mesh as read; max {:.3} mm, mean {:.3} mm on paper at scale {:.4})",
-                        sr.input_faces,
-                        sr.output_faces,
-                        sr.deviation.map_or(0.0, |d| d.max_mm),
-                        sr.deviation.map_or(0.0, |d| d.mean_mm),
-                        sr.deviation.map_or(0.0, |d| d.max_mm) * r.scale,
-                        sr.deviation.map_or(0.0, |d| d.mean_mm) * r.scale,
-                        r.scale
-                    ),
+                    {
+                        // Measured on the mesh as read; the paper model is that times the
+                        // scale, which is what a builder compares with the paper.
+                        let (max, mean) = deviation_mm(sr);
+                        format!(
+                            "{} to {} faces (deviation: max {max:.3} mm, mean {mean:.3} mm on the mesh as read; max {:.3} mm, mean {:.3} mm on paper at scale {:.4})",
+                            sr.input_faces,
+                            sr.output_faces,
+                            max * r.scale,
+                            mean * r.scale,
+                            r.scale
+                        )
+                    },
                 ),
                 (
                     "saliency".into(),
