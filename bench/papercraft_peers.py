@@ -190,14 +190,16 @@ def main():
                         row.update({"blender_s": s["seconds"], "blender_islands": s["islands"],
                                     "blender_pages": s["pages"], "blender_overlaps": overlaps(s["pieces"])})
                 else:
-                    err = [l for l in (b.stdout + b.stderr).splitlines() if "Error" in l]
-                    row["blender_error"] = err[-1] if err else "exit %d" % b.returncode
+                    # A failure after a timed round keeps that round's figures.
+                    if "blender_s" not in row:
+                        err = [l for l in (b.stdout + b.stderr).splitlines() if "Error" in l]
+                        row["blender_error"] = err[-1] if err else "exit %d" % b.returncode
                     break
             if (name, faces) in reused:
                 row.update(reused[(name, faces)])
             if "blender_s" in row:
                 row["speedup"] = row["blender_s"] / row["tactile_s"]
-            if not blender and not reused:
+            if not blender and (name, faces) not in reused:
                 print("note: blender not installed: peer columns left empty")
             rows.append(row)
             print(json.dumps(row), flush=True)
